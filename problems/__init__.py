@@ -1,0 +1,1 @@
+"""Multi-robot path-planning problems for pymoo."""

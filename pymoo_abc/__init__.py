@@ -1,0 +1,1 @@
+"""AMOABC: the Adaptive Multi-Objective Artificial Bee Colony for pymoo."""
