@@ -1,0 +1,70 @@
+"""Sphinx directive ``.. parameter-table:: module.Class``: a table of a class's parameters.
+
+One row per parameter of ``Class.__init__``: its name, its default (from the signature, so the
+table cannot drift from the code) and the first sentence of its description (from the numpydoc
+``Parameters`` section of the class docstring).
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+from typing import Any
+
+from docutils.parsers.rst import directives
+from numpydoc.docscrape import NumpyDocString
+from sphinx.util.docutils import SphinxDirective
+
+
+def _resolve(path: str) -> Any:
+    module, _, name = path.rpartition(".")
+    return getattr(importlib.import_module(module), name)
+
+
+def _first_sentence(lines: list[str]) -> str:
+    text = " ".join(s.strip() for s in lines).strip()
+    end = text.find(". ")
+    return text if end < 0 else text[: end + 1]
+
+
+def _default(param: inspect.Parameter) -> str:
+    if param.kind is inspect.Parameter.VAR_KEYWORD:
+        return ""
+    if param.default is inspect.Parameter.empty:
+        return "(required)"
+    value = param.default
+    if isinstance(value, (str, int, float, bool, type(None), tuple)):
+        return f"``{value!r}``"
+    return f"``{type(value).__name__}()``"
+
+
+class ParameterTable(SphinxDirective):
+    """Render the parameter table of the class named by the directive's argument."""
+
+    required_arguments = 1
+    option_spec = {"caption": directives.unchanged}
+
+    def run(self) -> list[Any]:
+        cls = _resolve(self.arguments[0])
+        doc = NumpyDocString(inspect.getdoc(cls) or "")
+        described = {}
+        for p in doc["Parameters"]:
+            for name in p.name.split(","):
+                described[name.strip().lstrip("*")] = _first_sentence(p.desc)
+        sig = inspect.signature(cls.__init__)
+        caption = self.options.get("caption", f"Parameters of ``{cls.__name__}``")
+        lines = [f".. list-table:: {caption}", "   :header-rows: 1", "   :widths: 18 22 60", "",
+                 "   * - parameter", "     - default", "     - meaning"]
+        for name, param in sig.parameters.items():
+            if name == "self":
+                continue
+            shown = f"``**{name}``" if param.kind is inspect.Parameter.VAR_KEYWORD else f"``{name}``"
+            desc = described.get(name, "").replace("\n", " ")
+            lines += [f"   * - {shown}", f"     - {_default(param)}", f"     - {desc}"]
+        return self.parse_text_to_nodes("\n".join(lines))
+
+
+def setup(app: Any) -> dict[str, Any]:
+    """Register the directive."""
+    app.add_directive("parameter-table", ParameterTable)
+    return {"parallel_read_safe": True, "parallel_write_safe": True}

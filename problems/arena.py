@@ -1,0 +1,547 @@
+"""The :class:`Arena`: a rectangular map, polygon obstacles and robots with start and target.
+
+Semantics
+---------
+Robots are discs of radius ``robot_radius`` whose centres move inside ``bounds`` (the bounds
+constrain the centres, so a start on the map edge is valid). A path must stay ``clearance`` away
+from the obstacles beyond the robot's own radius, so every obstacle counts as inflated by
+``inflation = robot_radius + clearance``. Two robots conflict when their centres come closer than
+``min_separation = 2 * robot_radius + clearance``. Touching is allowed everywhere: only the
+*open interior* of an inflated obstacle is forbidden.
+
+Inflation polygonisation
+------------------------
+The exact inflated obstacle is the Minkowski sum of the polygon with a disc of radius
+``r = inflation``; its boundary has circular arcs at the convex corners. We replace the disc by
+its *circumscribed* regular 32-gon ``D`` (inscribed circle = the disc, vertices at radius
+``r' = r / cos(pi / 32)`` and angles ``(2k + 1) pi / 32``, so its flat sides face the axis
+directions) and compute the Minkowski sum exactly: ``P + D = P  U  (union over the edges e of
+P of hull(e + D))``, each term a convex hull of two translated copies of ``D``. Because ``D``
+contains the disc, the inflated polygon CONTAINS the exact Minkowski sum: a path that is
+feasible for the polygon is feasible for the exact disc (conservative). Every boundary point is
+between ``r`` and ``r'`` from the obstacle, so the over-inflation is at most
+``r' - r = r (1 / cos(pi / 32) - 1)``, about 0.48 % of the inflation (0.00048 for the paper
+arenas' ``r = 0.1``); edges whose normal is one of the 32 side directions (all axis-aligned
+edges) are offset by exactly ``r``. With ``inflation == 0`` the inflated polygons are the
+obstacles themselves.
+
+Why not ``polygon.buffer(r', quad_segs=8)``: GEOS rounds the number of chords of each corner
+fillet to the nearest integer, so a chord can span up to 1.5 x (pi / 16); at such corners the
+buffer cuts inside the exact disc sum (by about 0.04 % of ``r``), i.e. it is not conservative.
+
+The constraint of :class:`problems.problem.MultiRobotPathProblem` and
+:func:`problems.shortest_path.shortest_path` both use exactly :attr:`Arena.blocked`, the union of
+the inflated polygons, so the reference shortest path is a true lower bound for that constraint.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Any
+
+import numpy as np
+import shapely
+from shapely.geometry import MultiPolygon, Point, Polygon
+from shapely.ops import unary_union
+
+__all__ = ["Arena", "INFLATION_SIDES", "INFLATION_FACTOR", "inflate"]
+
+#: Number of sides of the regular polygon that circumscribes the robot disc.
+INFLATION_SIDES = 32
+#: Circumradius / inradius of that polygon, ``1 / cos(pi / 32)``.
+INFLATION_FACTOR = 1.0 / math.cos(math.pi / INFLATION_SIDES)
+_ANGLES = (2 * np.arange(INFLATION_SIDES) + 1) * np.pi / INFLATION_SIDES
+_UNIT_POLYGON = INFLATION_FACTOR * np.column_stack([np.cos(_ANGLES), np.sin(_ANGLES)])
+
+_FIELDS = ("bounds", "obstacles", "robots", "robot_radius", "clearance", "name", "metadata")
+
+
+def _fmt(p: Sequence[float]) -> str:
+    return f"({p[0]:g}, {p[1]:g})"
+
+
+def _finite_float(value: Any, what: str) -> float:
+    try:
+        out = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{what} must be a number, got {value!r}") from None
+    if not math.isfinite(out):
+        raise ValueError(f"{what} must be finite, got {out!r}")
+    return out
+
+
+def _as_polygon(obstacle: Any, j: int) -> Polygon:
+    """Convert one obstacle to a valid CCW shapely Polygon, or raise naming ``obstacle j``."""
+    if isinstance(obstacle, MultiPolygon):
+        raise ValueError(f"obstacle {j} is a MultiPolygon; give each part as its own obstacle")
+    if isinstance(obstacle, Polygon):
+        if obstacle.is_empty:
+            raise ValueError(f"obstacle {j} is an empty polygon")
+        if len(obstacle.interiors):
+            raise ValueError(f"obstacle {j} has holes; only simple polygons are supported")
+        coords = np.asarray(obstacle.exterior.coords, dtype=float)
+    else:
+        try:
+            coords = np.asarray(obstacle, dtype=float)
+        except (TypeError, ValueError):
+            raise ValueError(
+                f"obstacle {j} must be a shapely Polygon or a sequence of (x, y) vertices"
+            ) from None
+        if coords.ndim != 2 or coords.shape[1] != 2:
+            raise ValueError(
+                f"obstacle {j} must be a sequence of (x, y) vertices, got shape {coords.shape}"
+            )
+    if not np.all(np.isfinite(coords)):
+        raise ValueError(f"obstacle {j} has a NaN or infinite coordinate")
+    if len(coords) >= 2 and np.array_equal(coords[0], coords[-1]):
+        coords = coords[:-1]
+    if len(coords) < 3:
+        raise ValueError(f"obstacle {j} has {len(coords)} vertices; a polygon needs at least 3")
+    poly = Polygon(coords)
+    if not poly.is_valid:
+        raise ValueError(f"obstacle {j} is not a valid polygon: {shapely.is_valid_reason(poly)}")
+    if poly.area <= 0.0:
+        raise ValueError(f"obstacle {j} has zero area")
+    return shapely.orient_polygons(poly)
+
+
+def inflate(poly: Polygon, inflation: float) -> Polygon:
+    """Minkowski sum of ``poly`` with the regular 32-gon circumscribing a disc of ``inflation``.
+
+    Parameters
+    ----------
+    poly : shapely.Polygon
+    inflation : float
+        Disc radius, ``>= 0``.
+
+    Returns
+    -------
+    shapely.Polygon
+        CCW-oriented; contains ``poly`` inflated by the exact disc and lies within
+        ``inflation / cos(pi / 32)`` of ``poly``. ``poly`` itself when ``inflation == 0``.
+    """
+    if inflation == 0.0:
+        return poly
+    disc = inflation * _UNIT_POLYGON  # (32, 2)
+    c = np.asarray(poly.exterior.coords, dtype=float)
+    a, b = c[:-1], c[1:]
+    pts = np.concatenate([a[:, None, :] + disc, b[:, None, :] + disc], axis=1)
+    hulls = shapely.convex_hull(shapely.multipoints(pts))
+    out = unary_union([poly, *hulls])
+    return shapely.orient_polygons(out)
+
+
+def _polygon_edges(geom: Polygon | MultiPolygon) -> np.ndarray:
+    parts = [] if geom.is_empty else list(getattr(geom, "geoms", [geom]))
+    chunks = []
+    for part in parts:
+        for ring in (part.exterior, *part.interiors):
+            c = np.asarray(ring.coords, dtype=float)
+            e = np.stack([c[:-1], c[1:]], axis=1)
+            e = e[np.any(e[:, 0] != e[:, 1], axis=1)]
+            chunks.append(e)
+    if not chunks:
+        return np.zeros((0, 2, 2))
+    return np.concatenate(chunks, axis=0)
+
+
+class Arena:
+    """A multi-robot path-planning arena (immutable, validated on construction).
+
+    Parameters
+    ----------
+    bounds : sequence of 4 floats
+        ``(xmin, ymin, xmax, ymax)``; constrains the robot centres.
+    obstacles : sequence
+        Simple polygons, each a shapely ``Polygon`` (without holes) or a sequence of at least
+        three ``(x, y)`` vertices (a repeated closing vertex is dropped). Any orientation; stored
+        counter-clockwise. Obstacles may overlap or leave the bounds.
+    robots : sequence
+        One ``((sx, sy), (tx, ty))`` pair (start, target) per robot; at least one robot.
+    robot_radius : float, default 0.0
+        Radius of every robot disc, ``>= 0``.
+    clearance : float, default 0.0
+        Extra distance to keep from obstacles (and added to the robot-robot separation), ``>= 0``.
+    name : str or None, default None
+        Display name (the catalogue name for catalogue arenas).
+    metadata : mapping or None, default None
+        Free-form data, e.g. ``{"paper_lengths": [...], "objectives": [...], "source": ...}``.
+        Deep-copied; it has no influence on the geometry.
+
+    Raises
+    ------
+    ValueError
+        On NaN or infinite values, inverted or degenerate bounds, no robots, a start equal to its
+        target, a start or target outside the bounds or inside the open interior of an inflated
+        obstacle, an invalid (e.g. self-intersecting) polygon or one with fewer than 3 vertices,
+        or a negative ``robot_radius`` or ``clearance``. The message names the culprit
+        ("robot 1", "obstacle 2", "bounds", ...).
+
+    Attributes
+    ----------
+    bounds : tuple of 4 floats
+    obstacles : tuple of shapely.Polygon
+        As given, oriented counter-clockwise.
+    robots : numpy.ndarray
+        Read-only, shape ``(n_robots, 2, 2)``; ``robots[i, 0]`` start, ``robots[i, 1]`` target.
+    robot_radius, clearance : float
+    name : str or None
+    metadata : dict
+
+    Notes
+    -----
+    See the module docstring for the conservative polygonisation of the disc inflation.
+
+    Examples
+    --------
+    >>> arena = Arena(bounds=(0, 0, 10, 10), obstacles=[[(4, 4), (6, 4), (6, 6), (4, 6)]],
+    ...               robots=[((1, 1), (9, 9)), ((1, 9), (9, 1))], robot_radius=0.1)
+    >>> arena.n_robots, arena.n_obstacles, round(arena.min_separation, 3)
+    (2, 1, 0.2)
+    """
+
+    def __init__(
+        self,
+        bounds: Sequence[float],
+        obstacles: Iterable[Any],
+        robots: Sequence[Any],
+        robot_radius: float = 0.0,
+        clearance: float = 0.0,
+        name: str | None = None,
+        metadata: Mapping[str, Any] | None = None,
+    ) -> None:
+        set_ = object.__setattr__
+        # --- scalars ----------------------------------------------------------------------
+        robot_radius = _finite_float(robot_radius, "robot_radius")
+        clearance = _finite_float(clearance, "clearance")
+        if robot_radius < 0:
+            raise ValueError(f"robot_radius must be >= 0, got {robot_radius:g}")
+        if clearance < 0:
+            raise ValueError(f"clearance must be >= 0, got {clearance:g}")
+        if name is not None and not isinstance(name, str):
+            raise ValueError(f"name must be a string or None, got {type(name).__name__}")
+        if metadata is None:
+            metadata = {}
+        if not isinstance(metadata, Mapping):
+            raise ValueError(f"metadata must be a mapping, got {type(metadata).__name__}")
+        for key in metadata:
+            if not isinstance(key, str):
+                raise ValueError(f"metadata keys must be strings, got {key!r}")
+        # --- bounds -----------------------------------------------------------------------
+        try:
+            b = np.asarray(bounds, dtype=float)
+        except (TypeError, ValueError):
+            raise ValueError(
+                f"bounds must be 4 numbers (xmin, ymin, xmax, ymax), got {bounds!r}"
+            ) from None
+        if b.shape != (4,):
+            raise ValueError(f"bounds must be 4 numbers (xmin, ymin, xmax, ymax), got {bounds!r}")
+        if not np.all(np.isfinite(b)):
+            raise ValueError(f"bounds must be finite, got {tuple(b.tolist())}")
+        xmin, ymin, xmax, ymax = (float(v) for v in b)
+        if not xmin < xmax:
+            raise ValueError(f"bounds: xmin ({xmin:g}) must be smaller than xmax ({xmax:g})")
+        if not ymin < ymax:
+            raise ValueError(f"bounds: ymin ({ymin:g}) must be smaller than ymax ({ymax:g})")
+        # --- obstacles --------------------------------------------------------------------
+        if isinstance(obstacles, (Polygon, MultiPolygon)):
+            raise ValueError("obstacles must be a sequence of polygons, not a single geometry")
+        polys = tuple(_as_polygon(o, j) for j, o in enumerate(obstacles))
+        inflation = robot_radius + clearance
+        inflated = tuple(inflate(p, inflation) for p in polys)
+        if inflated:
+            blocked = shapely.orient_polygons(unary_union(inflated))
+        else:
+            blocked = Polygon()
+        # --- robots -----------------------------------------------------------------------
+        try:
+            r = np.array(robots, dtype=float)
+        except (TypeError, ValueError):
+            raise ValueError("robots must be a sequence of ((sx, sy), (tx, ty)) pairs") from None
+        if r.size == 0:
+            raise ValueError("robots: an arena needs at least one robot")
+        if r.ndim != 3 or r.shape[1:] != (2, 2):
+            raise ValueError(
+                f"robots must be a sequence of ((sx, sy), (tx, ty)) pairs, got shape {r.shape}"
+            )
+        for i, (s, t) in enumerate(r):
+            if not (np.all(np.isfinite(s)) and np.all(np.isfinite(t))):
+                raise ValueError(f"robot {i}: start or target has a NaN or infinite coordinate")
+            if np.array_equal(s, t):
+                raise ValueError(f"robot {i}: start equals target {_fmt(s)}")
+            for label, p in (("start", s), ("target", t)):
+                if not (xmin <= p[0] <= xmax and ymin <= p[1] <= ymax):
+                    raise ValueError(
+                        f"robot {i} {label} {_fmt(p)} lies outside the bounds "
+                        f"({xmin:g}, {ymin:g}, {xmax:g}, {ymax:g})"
+                    )
+                pt = Point(p)
+                for j, q in enumerate(inflated):
+                    if q.contains_properly(pt):
+                        how = f" inflated by {inflation:g}" if inflation > 0 else ""
+                        raise ValueError(
+                            f"robot {i} {label} {_fmt(p)} lies inside obstacle {j}{how}"
+                        )
+                if not blocked.is_empty and blocked.contains_properly(pt):
+                    raise ValueError(
+                        f"robot {i} {label} {_fmt(p)} lies inside the union of the inflated "
+                        "obstacles (on a seam between overlapping obstacles)"
+                    )
+        r.setflags(write=False)
+        edges = _polygon_edges(blocked)
+        edges.setflags(write=False)
+
+        set_(self, "_bounds", (xmin, ymin, xmax, ymax))
+        set_(self, "_obstacles", polys)
+        set_(self, "_robots", r)
+        set_(self, "_robot_radius", robot_radius)
+        set_(self, "_clearance", clearance)
+        set_(self, "_inflated", inflated)
+        set_(self, "_blocked", blocked)
+        set_(self, "_edges", edges)
+        set_(self, "_name", name)
+        set_(self, "_metadata", copy.deepcopy(dict(metadata)))
+
+    # --- immutability ---------------------------------------------------------------------
+    def __setattr__(self, key: str, value: Any) -> None:
+        raise AttributeError(f"Arena is immutable; use arena.with_({key}=...) for a changed copy")
+
+    def __delattr__(self, key: str) -> None:
+        raise AttributeError("Arena is immutable")
+
+    # --- properties -----------------------------------------------------------------------
+    @property
+    def bounds(self) -> tuple[float, float, float, float]:
+        """``(xmin, ymin, xmax, ymax)`` of the robot centres."""
+        return self._bounds
+
+    @property
+    def obstacles(self) -> tuple[Polygon, ...]:
+        """The obstacles as given, oriented counter-clockwise."""
+        return self._obstacles
+
+    @property
+    def robots(self) -> np.ndarray:
+        """Read-only array ``(n_robots, 2, 2)``: ``[i, 0]`` start, ``[i, 1]`` target."""
+        return self._robots
+
+    @property
+    def starts(self) -> np.ndarray:
+        """Read-only array ``(n_robots, 2)`` of start points."""
+        return self._robots[:, 0]
+
+    @property
+    def targets(self) -> np.ndarray:
+        """Read-only array ``(n_robots, 2)`` of target points."""
+        return self._robots[:, 1]
+
+    @property
+    def n_robots(self) -> int:
+        """Number of robots."""
+        return int(self._robots.shape[0])
+
+    @property
+    def n_obstacles(self) -> int:
+        """Number of obstacles."""
+        return len(self._obstacles)
+
+    @property
+    def robot_radius(self) -> float:
+        """Radius of every robot disc."""
+        return self._robot_radius
+
+    @property
+    def clearance(self) -> float:
+        """Extra distance kept from obstacles and between robots."""
+        return self._clearance
+
+    @property
+    def inflation(self) -> float:
+        """``robot_radius + clearance``: how far the obstacles are inflated."""
+        return self._robot_radius + self._clearance
+
+    @property
+    def min_separation(self) -> float:
+        """``2 * robot_radius + clearance``: robots conflict when centres come closer."""
+        return 2.0 * self._robot_radius + self._clearance
+
+    @property
+    def inflated(self) -> tuple[Polygon, ...]:
+        """Each obstacle inflated by :attr:`inflation` (see :func:`inflate`)."""
+        return self._inflated
+
+    @property
+    def blocked(self) -> Polygon | MultiPolygon:
+        """Union of :attr:`inflated` (may have holes or several parts; empty without obstacles)."""
+        return self._blocked
+
+    @property
+    def edges(self) -> np.ndarray:
+        """Read-only array ``(n_edges, 2, 2)`` of every boundary edge of :attr:`blocked`."""
+        return self._edges
+
+    @property
+    def name(self) -> str | None:
+        """Display name."""
+        return self._name
+
+    @property
+    def metadata(self) -> dict:
+        """Free-form metadata (no influence on the geometry)."""
+        return self._metadata
+
+    # --- copies and serialisation ---------------------------------------------------------
+    def with_(self, **changes: Any) -> Arena:
+        """Return a validated copy with some constructor fields changed.
+
+        Parameters
+        ----------
+        **changes
+            Any of ``bounds``, ``obstacles``, ``robots``, ``robot_radius``, ``clearance``,
+            ``name``, ``metadata``.
+
+        Returns
+        -------
+        Arena
+
+        Raises
+        ------
+        TypeError
+            For an unknown field name.
+        ValueError
+            If the changed arena is invalid (e.g. a start inside an obstacle at the new clearance).
+        """
+        unknown = sorted(set(changes) - set(_FIELDS))
+        if unknown:
+            raise TypeError(
+                f"Arena.with_() got unknown field(s) {', '.join(unknown)}; "
+                f"known: {', '.join(_FIELDS)}"
+            )
+        kwargs: dict[str, Any] = {
+            "bounds": self._bounds,
+            "obstacles": self._obstacles,
+            "robots": self._robots,
+            "robot_radius": self._robot_radius,
+            "clearance": self._clearance,
+            "name": self._name,
+            "metadata": self._metadata,
+        }
+        kwargs.update(changes)
+        return Arena(**kwargs)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain-Python (JSON/TOML friendly) representation; inverse of :meth:`from_dict`.
+
+        Returns
+        -------
+        dict
+            Keys ``name`` (omitted when None), ``bounds``, ``robot_radius``, ``clearance``,
+            ``robots`` (list of ``{"start": [x, y], "target": [x, y]}``), ``obstacles``
+            (list of vertex lists, CCW, without the closing vertex) and ``metadata``.
+        """
+        d: dict[str, Any] = {}
+        if self._name is not None:
+            d["name"] = self._name
+        d["bounds"] = list(self._bounds)
+        d["robot_radius"] = self._robot_radius
+        d["clearance"] = self._clearance
+        d["robots"] = [{"start": s.tolist(), "target": t.tolist()} for s, t in self._robots]
+        d["obstacles"] = [np.asarray(p.exterior.coords)[:-1].tolist() for p in self._obstacles]
+        d["metadata"] = copy.deepcopy(self._metadata)
+        return d
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> Arena:
+        """Build an arena from :meth:`to_dict` output.
+
+        Robots may be given as ``{"start": ..., "target": ...}`` tables or as
+        ``[start, target]`` pairs. ``obstacles``, ``robot_radius``, ``clearance``, ``name`` and
+        ``metadata`` are optional.
+
+        Parameters
+        ----------
+        d : mapping
+
+        Returns
+        -------
+        Arena
+
+        Raises
+        ------
+        ValueError
+            On a missing or unknown key, or a malformed robot entry, or any validation error.
+        """
+        if not isinstance(d, Mapping):
+            raise ValueError(f"arena description must be a mapping, got {type(d).__name__}")
+        unknown = sorted(set(d) - set(_FIELDS))
+        if unknown:
+            raise ValueError(
+                f"unknown arena key(s) {', '.join(unknown)}; known: {', '.join(_FIELDS)}"
+            )
+        for key in ("bounds", "robots"):
+            if key not in d:
+                raise ValueError(f"arena description is missing the required key '{key}'")
+        robots = []
+        raw = d["robots"]
+        if not isinstance(raw, Sequence) or isinstance(raw, str):
+            raise ValueError("robots must be a list")
+        for i, entry in enumerate(raw):
+            if isinstance(entry, Mapping):
+                extra = sorted(set(entry) - {"start", "target"})
+                if extra:
+                    raise ValueError(f"robot {i}: unknown key(s) {', '.join(extra)}")
+                if "start" not in entry or "target" not in entry:
+                    raise ValueError(f"robot {i}: needs both 'start' and 'target'")
+                robots.append((entry["start"], entry["target"]))
+            else:
+                robots.append(entry)
+        return cls(
+            bounds=d["bounds"],
+            obstacles=d.get("obstacles", []),
+            robots=robots,
+            robot_radius=d.get("robot_radius", 0.0),
+            clearance=d.get("clearance", 0.0),
+            name=d.get("name"),
+            metadata=d.get("metadata"),
+        )
+
+    # --- comparisons ----------------------------------------------------------------------
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Arena):
+            return NotImplemented
+        return self.to_dict() == other.to_dict()
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = dict(self.__dict__)
+        state.pop("_hash", None)  # str/bytes hashes differ between processes
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        for key in ("_robots", "_edges"):
+            self.__dict__[key].setflags(write=False)
+
+    def __hash__(self) -> int:
+        h = self.__dict__.get("_hash")
+        if h is None:
+            h = hash(
+                (
+                    self._bounds,
+                    self._robots.tobytes(),
+                    self._robot_radius,
+                    self._clearance,
+                    tuple(p.wkb for p in self._obstacles),
+                )
+            )
+            object.__setattr__(self, "_hash", h)
+        return h
+
+    def __repr__(self) -> str:
+        label = f"{self._name!r}, " if self._name is not None else ""
+        return (
+            f"Arena({label}bounds={self._bounds}, n_robots={self.n_robots}, "
+            f"n_obstacles={self.n_obstacles}, robot_radius={self._robot_radius:g}, "
+            f"clearance={self._clearance:g})"
+        )

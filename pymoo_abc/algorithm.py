@@ -1,0 +1,327 @@
+"""AMOABC: the (adaptive) multi-objective artificial bee colony as a pymoo ``Algorithm``.
+
+One *cycle* (one pymoo iteration, ``n_gen``) is the paper's three phases, each one batch of
+candidates evaluated through pymoo's evaluator (so ``ask``/``tell`` hands out one phase at a time):
+
+1. **employed**: every food source ``i`` makes one neighbour move (:mod:`pymoo_abc.search`) and
+   greedy selection (:mod:`pymoo_abc.selection`) keeps the better of source and candidate;
+2. **onlooker**: ``n_sources`` onlookers pick sources by the roulette of Eq. 7 over the fitness of
+   :mod:`pymoo_abc.fitness`, move and select the same way;
+3. **scout**: up to ``n_scouts`` sources whose trial counter exceeds ``limit`` are abandoned and
+   replaced by uniform random points (Eq. 8). The phase is skipped when nothing is abandoned.
+
+Every evaluated candidate is offered to the external Pareto archive (:mod:`pymoo_abc.archive`),
+which is what ``opt``, ``res.X`` and ``res.F`` report. A batch never asks for more evaluations
+than an evaluation-limited termination has left: the last one is trimmed.
+"""
+
+from __future__ import annotations
+
+import inspect
+import math
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+from pymoo.core.algorithm import Algorithm
+from pymoo.core.initialization import Initialization
+from pymoo.core.population import Population
+from pymoo.core.sampling import Sampling
+from pymoo.operators.sampling.rnd import FloatRandomSampling
+from pymoo.util.display.output import Output
+
+from pymoo_abc.archive import ParetoArchive
+from pymoo_abc.budget import max_evaluations
+from pymoo_abc.fitness import pareto_fitness, roulette, weighted_fitness
+from pymoo_abc.output import AMOABCOutput
+from pymoo_abc.phi import PhiRule, get_phi
+from pymoo_abc.search import REPAIRS, move_mask, neighbour_move, partners, repair_bounds
+from pymoo_abc.selection import TIE_POLICIES, greedy_replace
+
+_ALGORITHM_KWARGS = frozenset(inspect.signature(Algorithm.__init__).parameters) - {"self", "kwargs"}
+
+EMPLOYED, ONLOOKER, SCOUT = "employed", "onlooker", "scout"
+
+# operator defaults (stateless; the output is deep-copied by ``Algorithm.setup``)
+FLOAT_RANDOM_SAMPLING = FloatRandomSampling()
+AMOABC_OUTPUT = AMOABCOutput()
+
+
+def _check_int(name: str, value: Any, low: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
+        raise ValueError(f"{name}: expected an integer >= {low}, got {value!r}")
+    return int(value)
+
+
+def _check_float(name: str, value: Any, low: float, high: float, low_open: bool = False) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected a number, got {value!r}") from None
+    ok = np.isfinite(v) and (v > low if low_open else v >= low) and v <= high
+    if not ok:
+        interval = f"{'(' if low_open else '['}{low}, {high}]"
+        raise ValueError(f"{name}: expected a number in {interval}, got {value!r}")
+    return v
+
+
+def _check_weights(weights: Any) -> np.ndarray | None:
+    if weights is None:
+        return None
+    try:
+        w = np.asarray(weights, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"weights: expected a sequence of numbers, got {weights!r}") from None
+    if w.ndim != 1 or len(w) == 0:
+        raise ValueError(f"weights: expected a 1-D sequence, got shape {w.shape}")
+    if not np.all(np.isfinite(w)) or np.any(w < 0):
+        raise ValueError(f"weights: must be finite and non-negative, got {w.tolist()}")
+    if abs(w.sum() - 1.0) > 1e-8:
+        raise ValueError(f"weights: must sum to 1, got sum {w.sum():.12g}")
+    return w
+
+
+class AMOABC(Algorithm):
+    """Adaptive Multi-Objective Artificial Bee Colony.
+
+    Parameters
+    ----------
+    n_sources : int
+        Food sources (= employed bees = onlooker bees); a cycle costs ``2 * n_sources``
+        evaluations (plus one per scout).
+    limit : int, optional
+        Unsuccessful trials before a source is abandoned. Default ``n_sources * n_var``, the
+        classic ABC choice (``SN * D``).
+    n_scouts : int
+        Most sources abandoned per cycle (paper: 1; 0 disables the scout phase).
+    sampling : Sampling, Population or ndarray
+        Initial food sources, as in pymoo's NSGA2; at least ``n_sources`` rows (extra rows are
+        ignored).
+    archive_size : int
+        Bound on the external Pareto archive.
+    phi : str, PhiRule or callable
+        Coefficient rule of Eq. 6: ``"abc"`` (``U[-1, 1]``), ``"amoabc1"`` (Eq. 10),
+        ``"amoabc2"`` (Eq. 11), ``"amoabc3"`` (Eqs. 12-13), a :class:`~pymoo_abc.phi.PhiRule`,
+        or ``func(algorithm, shape) -> array``.
+    weights : sequence of float, optional
+        ``None``: Pareto mode. Otherwise non-negative weights summing to 1, one per objective:
+        the weighted-sum mode (Eq. 9) with Eq. 5's fitness and Eq. 7's roulette on the scalar cost.
+    dim_rate : float
+        Probability that a move changes each dimension (at least one always changes).
+    guidance : float
+        ``psi_max``: the pull toward a random archive member (the best source in the weighted
+        mode) is ``psi * (a_j - x_j)`` with ``psi ~ U[0, guidance]``; 0 gives the plain Eq. 6.
+    on_tie : {"keep", "replace", "random"}
+        Greedy selection when parent and candidate are mutually non-dominated.
+    repair : {"clip", "random", "reflect"}
+        How a coordinate that leaves the bounds is brought back.
+    output : Output
+        The ``verbose=True`` display (default :class:`~pymoo_abc.output.AMOABCOutput`).
+    **kwargs
+        Passed to :class:`pymoo.core.algorithm.Algorithm` (``termination``, ``seed``,
+        ``save_history``, ``callback``, ...). Anything else raises ``TypeError``.
+    """
+
+    def __init__(
+        self,
+        n_sources: int = 25,
+        limit: int | None = None,
+        n_scouts: int = 1,
+        sampling: Sampling | Population | np.ndarray = FLOAT_RANDOM_SAMPLING,
+        archive_size: int = 100,
+        phi: str | PhiRule | Callable[..., Any] = "abc",
+        weights: Sequence[float] | None = None,
+        dim_rate: float = 0.1,
+        guidance: float = 1.5,
+        on_tie: str = "keep",
+        repair: str = "clip",
+        output: Output = AMOABC_OUTPUT,
+        **kwargs: Any,
+    ) -> None:
+        unknown = sorted(set(kwargs) - _ALGORITHM_KWARGS)
+        if unknown:
+            raise TypeError(f"AMOABC() got unexpected keyword argument(s): {', '.join(unknown)}")
+        super().__init__(output=output, **kwargs)
+
+        self.n_sources = _check_int("n_sources", n_sources, 2)
+        self.limit = None if limit is None else _check_int("limit", limit, 1)
+        self.n_scouts = _check_int("n_scouts", n_scouts, 0)
+        self.archive_size = _check_int("archive_size", archive_size, 1)
+        self.phi = get_phi(phi)
+        self.weights = _check_weights(weights)
+        self.dim_rate = _check_float("dim_rate", dim_rate, 0.0, 1.0)
+        self.guidance = _check_float("guidance", guidance, 0.0, math.inf)
+        if on_tie not in TIE_POLICIES:
+            raise ValueError(f"on_tie: expected one of {TIE_POLICIES}, got {on_tie!r}")
+        self.on_tie = on_tie
+        if repair not in REPAIRS:
+            raise ValueError(f"repair: expected one of {REPAIRS}, got {repair!r}")
+        self.repair = repair
+        if not isinstance(sampling, (Sampling, Population, np.ndarray)):
+            raise ValueError(
+                f"sampling: expected a pymoo Sampling, Population or ndarray, got {sampling!r}"
+            )
+        self.sampling = sampling
+        self.initialization = Initialization(sampling)
+
+        # run state (set in _setup / _initialize_advance)
+        self.pareto_archive: ParetoArchive | None = None
+        self.trials: np.ndarray | None = None
+        self.fitness: np.ndarray | None = None
+        self.n_abandoned = 0
+        self.phase = EMPLOYED
+        self._parents: np.ndarray | None = None
+        self._max_evals = math.inf
+
+    # ------------------------------------------------------------------ hooks
+
+    def _setup(self, problem: Any, **kwargs: Any) -> None:
+        if self.weights is not None and len(self.weights) != problem.n_obj:
+            raise ValueError(
+                f"weights: expected {problem.n_obj} weights (one per objective), "
+                f"got {len(self.weights)}"
+            )
+        xl, xu = problem.bounds()
+        if xl is None or xu is None or not (np.all(np.isfinite(xl)) and np.all(np.isfinite(xu))):
+            raise ValueError("problem: AMOABC needs finite lower and upper bounds (xl, xu)")
+        self.xl = np.broadcast_to(np.asarray(xl, dtype=float), (problem.n_var,))
+        self.xu = np.broadcast_to(np.asarray(xu, dtype=float), (problem.n_var,))
+        self.limit_ = self.limit if self.limit is not None else self.n_sources * problem.n_var
+        self._max_evals = max_evaluations(self.termination)
+        self.phi.setup(self)
+
+    def _initialize_infill(self) -> Population:
+        pop = self.initialization.do(
+            self.problem, self.n_sources, algorithm=self, random_state=self.random_state
+        )
+        if len(pop) < self.n_sources:
+            raise ValueError(
+                f"sampling: gave {len(pop)} solutions, fewer than n_sources={self.n_sources}"
+            )
+        return self._trim(pop[: self.n_sources])
+
+    def _initialize_advance(self, infills: Population | None = None, **kwargs: Any) -> None:
+        self.pop = infills
+        self._X, F, self._CV = self._arrays(infills)
+        self._F = F if self.weights is None else (F @ self.weights)[:, None]
+        self.trials = np.zeros(len(infills), dtype=int)
+        self.pareto_archive = ParetoArchive(self.archive_size).add(infills, self._X, F, self._CV)
+        if len(infills) < self.n_sources:  # the budget did not even allow the initial colony
+            self.termination.terminate()
+        self.phase = EMPLOYED
+
+    def _infill(self) -> Population:
+        if self.phase == EMPLOYED:
+            self.n_abandoned = 0
+            parents = np.arange(self.n_sources)
+        elif self.phase == ONLOOKER:
+            parents = roulette(self._source_fitness(), self.n_sources, self.random_state)
+        else:
+            parents = self._abandoned()
+        parents = parents[: int(max(min(self._remaining(), len(parents)), 0))]
+        self._parents = parents
+        if self.phase == SCOUT:
+            u = self.random_state.random((len(parents), self.problem.n_var))
+            X = self.xl + u * (self.xu - self.xl)
+        else:
+            X = self._neighbours(parents)
+        return Population.new(X=X)
+
+    def _advance(self, infills: Population | None = None, **kwargs: Any) -> bool:
+        if infills is None or len(infills) != len(self._parents):
+            raise ValueError(
+                f"infills: expected the {len(self._parents)} evaluated solutions of the last ask()"
+            )
+        if len(infills):
+            X, F_all, CV = self._arrays(infills)
+            self.pareto_archive.add(infills, X, F_all, CV)
+            F = F_all if self.weights is None else (F_all @ self.weights)[:, None]
+            if self.phase == SCOUT:
+                self._replace(self._parents, np.arange(len(infills)), infills, X, F, CV)
+                self.trials[self._parents] = 0
+                self.n_abandoned = len(infills)
+            else:
+                self._greedy(self._parents, infills, X, F, CV)
+
+        if self._remaining() <= 0:
+            if math.isfinite(self._max_evals):
+                self.termination.terminate()
+            self.phase = EMPLOYED
+            return True
+        if self.phase == EMPLOYED:
+            self.phase = ONLOOKER
+            return False
+        if self.phase == ONLOOKER and len(self._abandoned()) > 0:
+            self.phase = SCOUT
+            return False
+        self.phase = EMPLOYED
+        return True
+
+    def _set_optimum(self, **kwargs: Any) -> None:
+        self.opt = self.pareto_archive.pop
+
+    # ---------------------------------------------------------------- helpers
+
+    def _remaining(self) -> float:
+        return self._max_evals - self.evaluator.n_eval
+
+    def _trim(self, pop: Population) -> Population:
+        remaining = self._remaining()
+        return pop if remaining >= len(pop) else pop[: max(int(remaining), 0)]
+
+    def _arrays(self, pop: Population) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``X``, ``F`` and the constraint violation (1-D, 0 when feasible) of ``pop``."""
+        X, F, CV = pop.get("X", "F", "CV")
+        return X, F, np.maximum(CV[:, 0], 0.0)
+
+    def _replace(self, idx, rows, off, X, F, CV) -> None:
+        self.pop[idx] = off[rows]
+        self._X[idx], self._F[idx], self._CV[idx] = X[rows], F[rows], CV[rows]
+
+    def _source_fitness(self) -> np.ndarray:
+        if self.weights is None:
+            self.fitness = pareto_fitness(self._F, self._CV)
+        else:
+            self.fitness = weighted_fitness(self._F[:, 0], self._CV)
+        return self.fitness
+
+    def _abandoned(self) -> np.ndarray:
+        over = np.flatnonzero(self.trials > self.limit_)
+        if len(over) > self.n_scouts:
+            over = over[np.argsort(-self.trials[over], kind="stable")[: self.n_scouts]]
+        return over
+
+    def _guides(self, n: int) -> np.ndarray:
+        if self.weights is None:
+            A = self.pareto_archive.X
+            return A[self.random_state.integers(0, len(A), size=n)]
+        best = np.lexsort((self._F[:, 0], self._CV))[0]
+        return np.repeat(self._X[best][None, :], n, axis=0)
+
+    def _neighbours(self, parents: np.ndarray) -> np.ndarray:
+        rng, n_var = self.random_state, self.problem.n_var
+        X_src = self._X
+        if self.fitness is None or self.phase == EMPLOYED:
+            self._source_fitness()
+        X = X_src[parents]
+        partner = X_src[partners(parents, self.n_sources, rng)]
+        shape = (len(parents), n_var)
+        phi = self.phi(self, shape)
+        mask = move_mask(len(parents), n_var, self.dim_rate, rng)
+        guide = psi = None
+        if self.guidance > 0:
+            guide = self._guides(len(parents))
+            psi = rng.uniform(0.0, self.guidance, size=shape)
+        V = neighbour_move(X, partner, phi, mask, guide, psi)
+        return repair_bounds(V, X, self.xl, self.xu, self.repair, rng)
+
+    def _greedy(self, parents: np.ndarray, off: Population, X, F, CV) -> None:
+        take = greedy_replace(
+            self._F[parents], self._CV[parents], F, CV, self.on_tie, self.random_state
+        )
+        # several onlookers may work on the same source: the last successful one wins, and
+        # the trial counter is reset if any of them succeeded, raised by the failures otherwise
+        rows = np.flatnonzero(take)
+        self._replace(parents[rows], rows, off, X, F, CV)
+        np.add.at(self.trials, parents[~take], 1)
+        self.trials[parents[rows]] = 0

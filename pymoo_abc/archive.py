@@ -1,0 +1,242 @@
+"""The external Pareto archive: feasible, non-dominated, duplicate-free and bounded.
+
+Every evaluated batch is merged into the archive (:func:`update_archive`):
+
+1. keep the feasible solutions (if nothing feasible has been seen yet, the archive holds the one
+   least infeasible solution, as pymoo's ``filter_optimum(least_infeasible=True)`` does);
+2. keep the non-dominated front (pymoo's ``NonDominatedSorting``);
+3. drop objective-space duplicates (the older copy stays);
+4. if more than ``max_size`` remain, prune with pymoo's iterative crowding measures (the
+   wrappers of ``pymoo.operators.survival.rank_and_crowding.metrics``, ``do(F, n_remove=...)``):
+   pruning crowding distance (``"pcd"``) for two objectives and 2-nearest-neighbour pruning
+   (``"2nn"``) for three or more. Extremes are always kept. The measures get a normalised copy
+   of ``F`` with constant columns removed, so ties on an objective's maximum or minimum cannot
+   produce ``0 / 0``; as the set is already duplicate-free, the wrappers' own duplicate filter
+   (an extra pairwise-distance pass) is switched off for the pruning measures.
+
+Batches after the first are merged incrementally (candidates weakly dominated by the archive are
+dropped first, then archive members dominated by an entering candidate), which gives the same
+set as re-sorting the merged pool but costs a few ``(n_new, n_archive)`` comparisons.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pymoo.core.population import Population
+from pymoo.functions import load_function
+from pymoo.operators.survival.rank_and_crowding.metrics import (
+    FuncionalDiversityMNN,
+    FunctionalDiversity,
+    get_crowding_function,
+)
+from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
+
+
+def _compare(P: np.ndarray, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``le[i, j]``: ``P[i] <= Q[j]`` in every objective; ``eq[i, j]``: ``P[i] == Q[j]``.
+
+    A loop over the (few) objectives of 2-D comparisons, much faster than 3-D broadcasting.
+    """
+    le = np.ones((len(P), len(Q)), dtype=bool)
+    eq = np.ones((len(P), len(Q)), dtype=bool)
+    for k in range(P.shape[1]):
+        p, q = P[:, k, None], Q[None, :, k]
+        le &= p <= q
+        eq &= p == q
+    return le, eq
+
+
+def _measure(label: str) -> object:
+    """pymoo's crowding wrapper for ``label`` (no duplicate filter for the pruning measures)."""
+    if label == "pcd":
+        return FunctionalDiversity(load_function("calc_pcd"), filter_out_duplicates=False)
+    if label in ("2nn", "mnn"):
+        return FuncionalDiversityMNN(load_function(f"calc_{label}"), filter_out_duplicates=False)
+    return get_crowding_function(label)
+
+
+def crowding_label(n_obj: int) -> str:
+    """Default pruning measure: ``"pcd"`` for two objectives, ``"2nn"`` for three or more."""
+    return "pcd" if n_obj <= 2 else "2nn"
+
+
+def truncate(F: np.ndarray, n_keep: int, crowding: str | None = None) -> np.ndarray:
+    """Indices of ``n_keep`` rows of a duplicate-free non-dominated ``F`` to keep.
+
+    Parameters
+    ----------
+    F : ndarray, shape (n, n_obj)
+        Mutually non-dominated, distinct objective vectors.
+    n_keep : int
+        How many to keep (``>= 1``).
+    crowding : str, optional
+        A pymoo crowding label (``"cd"``, ``"pcd"``, ``"mnn"``, ``"2nn"``); default
+        :func:`crowding_label`.
+
+    Returns
+    -------
+    ndarray of int, sorted ascending
+    """
+    F = np.asarray(F, dtype=float)
+    n = len(F)
+    if n <= n_keep:
+        return np.arange(n)
+    lo, hi = F.min(axis=0), F.max(axis=0)
+    varying = hi > lo
+    if not np.any(varying):
+        return np.arange(n_keep)
+    Fn = (F[:, varying] - lo[varying]) / (hi[varying] - lo[varying])
+    if Fn.shape[1] == 1:
+        # a single varying objective: keep an evenly spread subset along it
+        order = np.argsort(Fn[:, 0], kind="stable")
+        pick = np.unique(np.round(np.linspace(0, n - 1, n_keep)).astype(int))
+        return np.sort(order[pick])
+    label = crowding or crowding_label(Fn.shape[1])
+    d = _measure(label).do(Fn.copy(), n_remove=n - n_keep)
+    keep = np.argsort(-d, kind="stable")[:n_keep]
+    return np.sort(keep)
+
+
+class ParetoArchive:
+    """The external archive, with its arrays cached so an update costs no per-individual calls.
+
+    Parameters
+    ----------
+    max_size : int
+        Bound on the number of solutions kept.
+    crowding : str, optional
+        Pruning measure, see :func:`truncate`.
+
+    Attributes
+    ----------
+    pop : Population
+        The archived (evaluated) individuals.
+    X, F, CV : ndarray
+        Their variables, objectives and constraint violations (``CV`` is 1-D).
+    """
+
+    def __init__(self, max_size: int, crowding: str | None = None) -> None:
+        self.max_size = int(max_size)
+        self.crowding = crowding
+        self.pop = Population.empty()
+        self.X = self.F = self.CV = None
+
+    def __len__(self) -> int:
+        return len(self.pop)
+
+    @property
+    def feasible(self) -> bool:
+        """Whether the archive holds feasible solutions (else: the least infeasible one)."""
+        return len(self.pop) > 0 and bool(self.CV[0] <= 0)
+
+    def add(
+        self,
+        new: Population,
+        X: np.ndarray | None = None,
+        F: np.ndarray | None = None,
+        CV: np.ndarray | None = None,
+    ) -> ParetoArchive:
+        """Merge the evaluated population ``new`` (see the module docstring); returns ``self``.
+
+        ``X``, ``F`` and ``CV`` (1-D, 0 where feasible) may be passed when the caller already
+        has them; they must be those of ``new``.
+        """
+        if len(new) == 0:
+            return self
+        if X is None or F is None or CV is None:
+            X, F, CV = new.get("X", "F", "CV")
+            CV = np.where(new.get("feas"), 0.0, CV[:, 0])
+        F = np.asarray(F, dtype=float)
+        if self.F is None or not self.feasible:
+            # (re)start from the pool: nothing feasible archived yet
+            if self.F is not None:
+                new = Population.merge(self.pop, new)
+                X, F, CV = np.vstack([self.X, X]), np.vstack([self.F, F]), np.append(self.CV, CV)
+            keep = select_archive(F, CV, self.max_size, self.crowding)
+            self.pop, self.X, self.F, self.CV = new[keep], X[keep], F[keep], CV[keep]
+            return self
+        # incremental update of a feasible, non-dominated, duplicate-free archive
+        rows = np.flatnonzero(CV <= 0)
+        if len(rows):
+            # candidates weakly dominated by (or equal to) an archive member cannot enter
+            le, _ = _compare(self.F, F[rows])
+            rows = rows[~le.any(axis=0)]
+        if len(rows) == 0:
+            return self
+        C = F[rows]
+        le, eq = _compare(C, C)  # le[i, j]: i weakly dominates j; eq[i, j]: equal
+        earlier = np.triu(np.ones((len(C), len(C)), dtype=bool), k=1)  # earlier[i, j]: i < j
+        beaten = ((le & ~eq) | (eq & earlier)).any(axis=0)
+        rows, C = rows[~beaten], C[~beaten]
+        # archive members dominated by an entering candidate leave (equality is excluded above)
+        le, _ = _compare(C, self.F)
+        stay = np.flatnonzero(~le.any(axis=0))
+        pop = Population.merge(self.pop[stay], new[rows])
+        X = np.vstack([self.X[stay], X[rows]])
+        F = np.vstack([self.F[stay], C])
+        CV = np.zeros(len(F))
+        if len(F) > self.max_size:
+            keep = truncate(F, self.max_size, self.crowding)
+            pop, X, F, CV = pop[keep], X[keep], F[keep], CV[keep]
+        self.pop, self.X, self.F, self.CV = pop, X, F, CV
+        return self
+
+
+def select_archive(
+    F: np.ndarray, CV: np.ndarray, max_size: int, crowding: str | None = None
+) -> np.ndarray:
+    """Indices (ascending) of the rows of a pool that form the archive.
+
+    Parameters
+    ----------
+    F : ndarray, shape (n, n_obj)
+        Objectives of the pool (old archive first, so older duplicates win).
+    CV : ndarray, shape (n,)
+        Constraint violations (``<= 0`` is feasible).
+    max_size : int
+        Bound on the archive size.
+    crowding : str, optional
+        Pruning measure, see :func:`truncate`.
+    """
+    F, CV = np.atleast_2d(np.asarray(F, dtype=float)), np.ravel(CV)
+    feas = np.flatnonzero(CV <= 0)
+    if len(feas) == 0:
+        return np.array([int(np.argmin(CV))])
+    Ff = F[feas]
+    front = np.sort(NonDominatedSorting().do(Ff, only_non_dominated_front=True))
+    _, first = np.unique(Ff[front], axis=0, return_index=True)
+    front = front[np.sort(first)]
+    if len(front) > max_size:
+        front = front[truncate(Ff[front], max_size, crowding)]
+    return feas[front]
+
+
+def update_archive(
+    archive: Population | None,
+    new: Population,
+    max_size: int,
+    crowding: str | None = None,
+) -> Population:
+    """Functional form on populations: the archive of ``archive`` merged with ``new``.
+
+    Parameters
+    ----------
+    archive : Population or None
+        The current archive (``None`` or empty at the start).
+    new : Population
+        Evaluated solutions.
+    max_size : int
+        Bound on the archive size.
+    crowding : str, optional
+        Pruning measure, see :func:`truncate`.
+
+    Returns
+    -------
+    Population
+        The new archive (``archive`` is not modified).
+    """
+    pool = new if archive is None or len(archive) == 0 else Population.merge(archive, new)
+    if len(pool) == 0:
+        return pool
+    CV = np.where(pool.get("feas"), 0.0, pool.get("CV")[:, 0])
+    return pool[select_archive(pool.get("F"), CV, max_size, crowding)]

@@ -1,0 +1,235 @@
+"""The ``pymoo-abc`` command: ``solve``, ``bench``, ``summary``, ``reproduce`` and ``list``.
+
+Run ``pymoo-abc --help`` (or ``python -m pymoo_abc --help``). :func:`main` is the entry point;
+it returns the exit status instead of exiting so that it can be called in-process.
+User errors (unknown names, bad paths, malformed arena files) print one line on stderr and give
+exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from .errors import CliError
+
+__all__ = ["main", "build_parser", "CliError"]
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
+
+
+def _nonneg_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be at least 0, got {value}")
+    return value
+
+
+def _names(text: str) -> list[str]:
+    return [t.strip() for t in text.replace(",", " ").split() if t.strip()]
+
+
+def _flatten(values) -> list[str]:
+    return [n for v in values for n in _names(v)]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``pymoo-abc`` command."""
+    from .solve import DEFAULT_ALGORITHM, DEFAULT_N_EVAL, DEFAULT_SEED
+
+    parser = argparse.ArgumentParser(
+        prog="pymoo-abc",
+        description="AMOABC for pymoo: solve multi-robot path-planning arenas, benchmark "
+        "against NSGA-II and MOEA/D, reproduce the paper.",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+
+    p = sub.add_parser(
+        "solve",
+        help="solve an arena and print its front",
+        description="Solve an arena (catalogue name or .toml file) and print the "
+        "front: objectives, per-robot lengths and the gap to the exact shortest "
+        "paths.",
+    )
+    p.add_argument("arena", metavar="ARENA", help="catalogue name (see `pymoo-abc list`) or file")
+    p.add_argument(
+        "--algorithm",
+        "-a",
+        default=DEFAULT_ALGORITHM,
+        help=f"algorithm name (default {DEFAULT_ALGORITHM}; see `pymoo-abc list`)",
+    )
+    p.add_argument(
+        "--objectives",
+        type=_names,
+        default=None,
+        help="comma-separated objectives (default: the arena's own), e.g. length,smoothness",
+    )
+    p.add_argument(
+        "--n-eval",
+        type=_positive_int,
+        default=DEFAULT_N_EVAL,
+        help=f"evaluation budget (default {DEFAULT_N_EVAL})",
+    )
+    p.add_argument("--seed", type=int, default=DEFAULT_SEED, help="random seed (default 1)")
+    p.add_argument(
+        "--waypoints",
+        type=_positive_int,
+        default=None,
+        help="interior waypoints per robot (default: enough for the exact shortest "
+        "paths' corners plus 2, at least 6)",
+    )
+    p.add_argument("--json", metavar="OUT.json", help="write the whole front as JSON")
+    p.add_argument("--plot", metavar="OUT.png", help="plot the front and its extreme solutions")
+    p.add_argument("--gif", metavar="OUT.gif", help="animate the shortest solution")
+    p.add_argument(
+        "--rows", type=_nonneg_int, default=10, help="front rows printed (default 10; 0 prints all)"
+    )
+
+    b = sub.add_parser(
+        "bench",
+        help="benchmark algorithms on problems (resumable)",
+        description="Run every (problem, algorithm, seed), write fronts, runs.csv, "
+        "reference.json, summary.md and convergence.png into --out. Rerunning the "
+        "same command resumes: finished runs are not run again.",
+    )
+    b.add_argument(
+        "--problems",
+        "-p",
+        nargs="+",
+        required=True,
+        help="arena names/files and pymoo problems (zdt1, dtlz2, ...)",
+    )
+    b.add_argument("--algorithms", "-a", nargs="+", required=True, help="algorithm names")
+    b.add_argument("--seeds", type=_positive_int, required=True, help="seeds 1..N per pair")
+    b.add_argument("--n-eval", type=_positive_int, required=True, help="evaluations per run")
+    b.add_argument("--out", required=True, metavar="DIR", help="output directory")
+    b.add_argument(
+        "--workers",
+        type=_positive_int,
+        default=None,
+        help="local worker processes (default: all cores)",
+    )
+    b.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        default=None,
+        help="Dask scheduler address (needs pymoo-abc[dask]); runs go to the cluster",
+    )
+    b.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+    s = sub.add_parser("summary", help="rewrite summary.md of a benchmark directory")
+    s.add_argument("out", metavar="DIR")
+
+    r = sub.add_parser("reproduce", help="re-run the paper's experiments and write report.md")
+    r.add_argument(
+        "--out", default="reproduce", metavar="DIR", help="output directory (default ./reproduce)"
+    )
+    r.add_argument(
+        "--runs", type=_positive_int, default=10, help="runs per rule and mode (paper: 10)"
+    )
+    r.add_argument(
+        "--workers",
+        type=_positive_int,
+        default=None,
+        help="local worker processes (default: all cores)",
+    )
+
+    sub.add_parser("list", help="list arenas, problems and algorithms")
+    return parser
+
+
+def _cmd_list() -> int:
+    from .registry import ALGORITHMS, PYMOO_PROBLEMS, known_arenas
+
+    print("arenas:     " + " ".join(known_arenas()))
+    print("problems:   " + " ".join(PYMOO_PROBLEMS))
+    print("algorithms:")
+    for spec in ALGORITHMS.values():
+        print(f"  {spec.name:<12} {spec.description}")
+    return 0
+
+
+def _dispatch(args) -> int:
+    if args.command == "solve":
+        from .solve import solve
+
+        return solve(
+            args.arena,
+            algorithm=args.algorithm,
+            objectives=args.objectives,
+            n_eval=args.n_eval,
+            seed=args.seed,
+            n_waypoints=args.waypoints,
+            json_path=args.json,
+            plot_path=args.plot,
+            gif_path=args.gif,
+            rows=args.rows,
+        )
+    if args.command == "bench":
+        from .bench import bench
+
+        return bench(
+            _flatten(args.problems),
+            _flatten(args.algorithms),
+            seeds=args.seeds,
+            n_eval=args.n_eval,
+            out=args.out,
+            workers=args.workers,
+            scheduler=args.scheduler,
+            progress=not args.no_progress,
+        )
+    if args.command == "summary":
+        from pathlib import Path
+
+        from .summary import write_summary
+
+        if not (Path(args.out) / "runs.csv").is_file():
+            raise CliError(f"no benchmark in {args.out}: {args.out}/runs.csv not found")
+        print(write_summary(args.out))
+        return 0
+    if args.command == "reproduce":
+        from .reproduce import reproduce
+
+        return reproduce(out=args.out, runs=args.runs, workers=args.workers)
+    return _cmd_list()
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the ``pymoo-abc`` command.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        Arguments without the program name (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        Exit status: 0 success, 1 a run failed, 2 a usage error (one line on stderr).
+    """
+    parser = build_parser()
+    try:
+        args = parser.parse_args(None if argv is None else list(argv))
+    except SystemExit as exc:  # argparse: --help (0) or a usage error (2)
+        return int(exc.code or 0)
+    try:
+        return _dispatch(args)
+    except CliError as exc:
+        print(f"pymoo-abc: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("pymoo-abc: interrupted", file=sys.stderr)
+        return 130

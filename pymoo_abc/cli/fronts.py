@@ -1,0 +1,95 @@
+"""Final fronts and quality indicators, always judged on the original (unpenalised) problem."""
+
+from __future__ import annotations
+
+import numpy as np
+from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
+
+
+def feasible_front(F: np.ndarray, CV: np.ndarray | None) -> np.ndarray:
+    """Indices of the feasible, non-dominated, duplicate-free rows of ``F``.
+
+    Parameters
+    ----------
+    F : ndarray, shape (N, M)
+        Objective values.
+    CV : ndarray, shape (N,) or (N, 1), or None
+        Total constraint violation (None: all feasible).
+
+    Returns
+    -------
+    ndarray of int
+        Row indices into ``F`` (sorted by the first objective).
+    """
+    F = np.atleast_2d(np.asarray(F, dtype=float))
+    idx = np.arange(len(F))
+    if CV is not None:
+        idx = idx[np.asarray(CV, dtype=float).reshape(len(F)) <= 0.0]
+    idx = idx[np.all(np.isfinite(F[idx]), axis=1)]
+    if len(idx) == 0:
+        return idx
+    _, first = np.unique(F[idx], axis=0, return_index=True)
+    idx = idx[np.sort(first)]
+    nd = NonDominatedSorting().do(F[idx], only_non_dominated_front=True)
+    idx = idx[np.asarray(nd, dtype=int)]
+    return idx[np.lexsort(F[idx].T[::-1])]
+
+
+def evaluate_original(problem, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Objectives and total constraint violation of ``X`` on ``problem`` (not counted anywhere)."""
+    from pymoo.core.individual import calc_cv
+
+    X = np.atleast_2d(X)
+    if len(X) == 0:
+        return np.empty((0, problem.n_obj)), np.empty(0)
+    out = problem.evaluate(X, return_values_of=["F", "G", "H"], return_as_dictionary=True)
+    cv = calc_cv(G=out.get("G"), H=out.get("H"))
+    return np.asarray(out["F"], dtype=float), np.asarray(cv, dtype=float).reshape(len(X))
+
+
+def front_of(algorithm_or_result, problem, penalised: bool) -> tuple[np.ndarray, np.ndarray]:
+    """The feasible non-dominated ``(X, F)`` of a running algorithm or a pymoo Result.
+
+    Without a penalty the algorithm's own ``opt`` is used (its F and CV). With a penalty the
+    population and ``opt`` are re-evaluated on the original ``problem`` and filtered, so that only
+    truly feasible solutions count and the penalised objective values never leak into a front.
+    """
+    opt = algorithm_or_result.opt
+    if penalised:
+        pop = algorithm_or_result.pop
+        parts = [p.get("X") for p in (pop, opt) if p is not None and len(p) > 0]
+        if not parts:
+            return np.empty((0, problem.n_var)), np.empty((0, problem.n_obj))
+        X = np.vstack(parts)
+        F, CV = evaluate_original(problem, X)
+    else:
+        if opt is None or len(opt) == 0:
+            return np.empty((0, problem.n_var)), np.empty((0, problem.n_obj))
+        X, F, CV = opt.get("X"), opt.get("F"), opt.get("CV")
+        if not problem.has_constraints():
+            CV = None
+    keep = feasible_front(F, CV)
+    return np.atleast_2d(X)[keep], np.atleast_2d(F)[keep]
+
+
+def hypervolume(F: np.ndarray, ref_point: np.ndarray) -> float:
+    """pymoo's hypervolume of ``F`` (raw objective values) against ``ref_point``; 0 if empty."""
+    from pymoo.indicators.hv import HV
+
+    F = np.atleast_2d(np.asarray(F, dtype=float))
+    if F.size == 0:
+        return 0.0
+    inside = np.all(F < ref_point, axis=1)
+    if not inside.any():
+        return 0.0
+    return float(HV(ref_point=np.asarray(ref_point, dtype=float))(F[inside]))
+
+
+def igd_plus(F: np.ndarray, pareto_front: np.ndarray | None) -> float:
+    """pymoo's IGD+ of ``F`` against a known Pareto front; NaN without one or for an empty ``F``."""
+    from pymoo.indicators.igd_plus import IGDPlus
+
+    F = np.atleast_2d(np.asarray(F, dtype=float))
+    if pareto_front is None or F.size == 0:
+        return float("nan")
+    return float(IGDPlus(pareto_front)(F))

@@ -1,0 +1,107 @@
+"""Hypervolume reference points, fixed from the problem alone (never from the runs).
+
+Rules, in order:
+
+1. ZDT and DTLZ problems: 1.1 in every objective (as in the algorithm benchmark of issue 2;
+   their Pareto fronts lie inside ``[0, 1]`` per objective, ZDT3's second objective dips below 0).
+2. Other pymoo problems with an analytic Pareto front: ``nadir + 0.1 * (nadir - ideal)`` of that
+   front.
+3. Arena (path) problems: evaluate the *reference solution* — every robot on its exact shortest
+   path (:func:`problems.shortest_path`), the path's corners kept as waypoints and the spare
+   waypoints spread evenly along its segments in proportion to their lengths — on the problem's
+   own objectives, giving ``F*``. The reference point is ``F* + 0.5 * |F*|`` per objective (half
+   the reference solution's value as a margin), and ``1`` where ``F*`` is exactly 0 (e.g.
+   smoothness when every shortest path is straight). For ``length`` that is 1.5 times the sum of
+   the exact shortest lengths, for ``makespan`` 1.5 times the longest exact shortest length.
+   The shortest end of any front is near ``F*``, so solutions longer than 1.5 times the optimum
+   do not count towards the hypervolume.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .errors import CliError
+
+ARENA_RULE = "1.5 * F* (1 where F* = 0), F* = objectives of the exact shortest paths"
+UNIT_RULE = "1.1 per objective (ZDT/DTLZ)"
+PF_RULE = "nadir + 0.1 * (nadir - ideal) of the analytic Pareto front"
+
+
+def resample_keep_corners(path: np.ndarray, n_points: int) -> np.ndarray:
+    """A polyline of exactly ``n_points`` points tracing ``path`` and keeping its vertices.
+
+    The spare points (``n_points - len(path)``) are shared out over the segments in proportion
+    to their lengths (largest remainder) and spaced evenly inside each segment. With fewer
+    points than vertices the path is resampled uniformly by arc length (corners are then cut).
+
+    Parameters
+    ----------
+    path : ndarray, shape (k, 2)
+        The polyline, start first and target last.
+    n_points : int
+        Number of points wanted, ``>= 2``.
+
+    Returns
+    -------
+    ndarray, shape (n_points, 2)
+    """
+    path = np.asarray(path, dtype=float)
+    seg = np.diff(path, axis=0)
+    seglen = np.hypot(seg[:, 0], seg[:, 1])
+    spare = n_points - len(path)
+    if spare < 0:
+        cum = np.concatenate([[0.0], np.cumsum(seglen)])
+        s = np.linspace(0.0, cum[-1], n_points)
+        return np.column_stack([np.interp(s, cum, path[:, 0]), np.interp(s, cum, path[:, 1])])
+    total = seglen.sum()
+    share = seglen / total * spare if total > 0 else np.full(len(seglen), spare / len(seglen))
+    extra = np.floor(share).astype(int)
+    left = spare - extra.sum()
+    if left > 0:
+        extra[np.argsort(-(share - extra), kind="stable")[:left]] += 1
+    pieces = []
+    for a, d, m in zip(path[:-1], seg, extra, strict=True):
+        t = np.arange(m + 1) / (m + 1)
+        pieces.append(a + t[:, None] * d)
+    pieces.append(path[-1:])
+    return np.vstack(pieces)
+
+
+def reference_paths(problem) -> np.ndarray:
+    """Every robot's exact shortest path on the problem's waypoint grid, shape ``(R, W + 2, 2)``."""
+    from problems import shortest_path
+
+    arena = problem.arena
+    try:
+        return np.stack(
+            [
+                resample_keep_corners(shortest_path(arena, i)[1], problem.n_waypoints + 2)
+                for i in range(arena.n_robots)
+            ]
+        )
+    except ValueError as exc:
+        raise CliError(f"arena {arena.name or ''}: {exc}".replace("arena : ", "arena: ")) from None
+
+
+def reference_point(spec) -> tuple[np.ndarray, str]:
+    """The reference point of a :class:`~pymoo_abc.cli.registry.ProblemSpec` and its rule.
+
+    Returns
+    -------
+    point : ndarray, shape (n_obj,)
+    rule : str
+        One line naming the rule used (see the module docstring).
+    """
+    problem = spec.build()
+    if not spec.is_arena:
+        if spec.name.startswith(("zdt", "dtlz")):
+            return np.full(problem.n_obj, 1.1), UNIT_RULE
+        pf = spec.pareto_front()
+        if pf is None:
+            raise CliError(f"problem {spec.name}: no Pareto front to derive a reference point")
+        ideal, nadir = pf.min(axis=0), pf.max(axis=0)
+        return nadir + 0.1 * (nadir - ideal), PF_RULE
+    X = problem.encode(reference_paths(problem)[None])
+    F = np.asarray(problem.evaluate(X, return_values_of=["F"]), dtype=float)[0]
+    return np.where(F == 0.0, 1.0, F + 0.5 * np.abs(F)), ARENA_RULE

@@ -1,0 +1,209 @@
+"""``DIR/summary.md`` and ``DIR/convergence.png`` from a benchmark directory.
+
+Per problem and algorithm: runs, median and interquartile range (75th - 25th percentile) of HV,
+median IGD+ (where an analytic front exists), median seconds, and a two-sided Wilcoxon rank-sum
+test (``scipy.stats.mannwhitneyu``, which is the rank-sum test with the tie correction) of the
+algorithm's HV against the baseline (``amoabc`` if present, else the first algorithm): ``+``
+significantly higher median HV than the baseline at the 5 % level, ``-`` significantly lower,
+``=`` no significant difference, ``n/a`` fewer than two runs on a side.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .store import RunsFile, atomic_write_text
+
+BASELINE = "amoabc"
+ALPHA = 0.05
+
+
+def _f(v) -> float:
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return float("nan")
+
+
+def rank_sum(x: np.ndarray, y: np.ndarray) -> float:
+    """Two-sided Wilcoxon rank-sum (Mann-Whitney U) p-value; NaN for fewer than 2 runs each."""
+    from scipy.stats import mannwhitneyu
+
+    if len(x) < 2 or len(y) < 2:
+        return float("nan")
+    if np.all(x == x[0]) and np.all(y == y[0]) and x[0] == y[0]:
+        return 1.0
+    return float(mannwhitneyu(x, y, alternative="two-sided").pvalue)
+
+
+def _fmt(v: float, digits: int = 4) -> str:
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return "-"
+    if v != 0 and (abs(v) >= 1e5 or abs(v) < 1e-3):
+        return f"{v:.{digits}e}"
+    return f"{v:.{digits}f}"
+
+
+def collect(out: Path) -> dict:
+    """``{problem: {algorithm: {"hv": array, "igd_plus": array, "seconds": array, ...}}}``."""
+    data: dict = {}
+    for r in RunsFile(out / "runs.csv").rows():
+        d = data.setdefault(r["problem"], {}).setdefault(
+            r["algorithm"], {"hv": [], "igd_plus": [], "seconds": [], "n_eval": [], "seed": []}
+        )
+        for k in ("hv", "igd_plus", "seconds", "n_eval"):
+            d[k].append(_f(r[k]))
+        d["seed"].append(int(r["seed"]))
+    for algos in data.values():
+        for d in algos.values():
+            for k in list(d):
+                d[k] = np.asarray(d[k], dtype=float)
+    return data
+
+
+def table(data: dict, problems: list[str], algorithms: list[str]) -> str:
+    """The markdown summary tables, one per problem."""
+    lines = []
+    for p in problems:
+        algos = data.get(p, {})
+        order = [a for a in algorithms if a in algos] + sorted(set(algos) - set(algorithms))
+        if not order:
+            continue
+        base = BASELINE if BASELINE in algos else order[0]
+        lines += [
+            f"### {p}",
+            "",
+            f"| algorithm | runs | median HV | IQR HV | vs {base} (p) | median IGD+ "
+            "| median n_eval | median s |",
+            "|---|---|---|---|---|---|---|---|",
+        ]
+        for a in order:
+            d = algos[a]
+            hv = d["hv"]
+            q25, med, q75 = np.percentile(hv, [25, 50, 75])
+            if a == base:
+                test = "baseline"
+            else:
+                pval = rank_sum(hv, algos[base]["hv"])
+                if math.isnan(pval):
+                    test = "n/a"
+                else:
+                    sign = "="
+                    if pval < ALPHA:
+                        sign = "+" if med > np.median(algos[base]["hv"]) else "-"
+                    test = f"{sign} ({pval:.3g})"
+            igd = d["igd_plus"]
+            igd_med = float(np.nanmedian(igd)) if np.isfinite(igd).any() else float("nan")
+            lines.append(
+                f"| {a} | {len(hv)} | {_fmt(med)} | {_fmt(q75 - q25)} | {test} | {_fmt(igd_med)} "
+                f"| {np.median(d['n_eval']):.0f} | {np.median(d['seconds']):.2f} |"
+            )
+        lines.append("")
+    return "\n".join(lines)
+
+
+def convergence(out: Path, problems: list[str], algorithms: list[str]) -> dict:
+    """``{problem: {algorithm: (checkpoints, median HV)}}`` from ``DIR/history/*.csv``."""
+    curves: dict = {}
+    done = {(r["problem"], r["algorithm"], r["seed"]) for r in RunsFile(out / "runs.csv").rows()}
+    for p, a, s in sorted(done):
+        path = out / "history" / f"{p}__{a}__{s}.csv"
+        if not path.exists():
+            continue
+        with open(path, encoding="utf-8", newline="") as fh:
+            rows = [(int(r["checkpoint"]), float(r["hv"])) for r in csv.DictReader(fh)]
+        curves.setdefault(p, {}).setdefault(a, []).append(dict(rows))
+    result: dict = {}
+    for p, algos in curves.items():
+        for a, runs in algos.items():
+            grid = sorted(set().union(*[set(r) for r in runs]))
+            med = [float(np.median([r[c] for r in runs if c in r])) for c in grid]
+            result.setdefault(p, {})[a] = (np.array(grid), np.array(med))
+    return result
+
+
+def plot_convergence(curves: dict, problems: list[str], algorithms: list[str], path: Path) -> bool:
+    """Median HV against evaluations, one panel per problem; False when nothing to plot."""
+    problems = [p for p in problems if p in curves]
+    if not problems:
+        return False
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    n = len(problems)
+    cols = min(n, 4)
+    rows = math.ceil(n / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.4 * rows), squeeze=False)
+    for ax, p in zip(axes.flat, problems, strict=False):
+        for a in [a for a in algorithms if a in curves[p]] + sorted(
+            set(curves[p]) - set(algorithms)
+        ):
+            x, y = curves[p][a]
+            ax.plot(x, y, marker=".", lw=1.2, label=a)
+        ax.set_title(p)
+        ax.set_xlabel("evaluations")
+        ax.set_ylabel("median HV")
+        ax.grid(alpha=0.3)
+    for ax in list(axes.flat)[n:]:
+        ax.set_visible(False)
+    axes.flat[0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return True
+
+
+def write_summary(
+    out, problems: list[str] | None = None, algorithms: list[str] | None = None
+) -> str:
+    """Write ``summary.md`` (and ``convergence.png``) for a benchmark directory; return the text.
+
+    Parameters
+    ----------
+    out : path
+        The benchmark directory.
+    problems, algorithms : list of str, optional
+        Order of the tables (default: as found in ``runs.csv``).
+    """
+    out = Path(out)
+    data = collect(out)
+    problems = problems or list(data)
+    algorithms = algorithms or sorted({a for d in data.values() for a in d})
+    refs = {}
+    if (out / "reference.json").exists():
+        refs = json.loads((out / "reference.json").read_text())
+    budget = ""
+    if (out / "bench.json").exists():
+        budget = f", budget {json.loads((out / 'bench.json').read_text())['n_eval']} evaluations"
+    head = [
+        "# Benchmark summary",
+        "",
+        f"Directory `{out}`{budget}. HV: `pymoo.indicators.hv.HV` against the reference point "
+        "of `reference.json` (fixed before any run, the same for every algorithm); IQR is the "
+        "75th minus the 25th percentile; the test column is a two-sided Wilcoxon rank-sum test "
+        f"of HV against {BASELINE} (or the first algorithm without it; `+`/`-`: "
+        f"significantly higher/lower median at p < {ALPHA}, "
+        "`=`: no significant difference). Fronts of MOEA/D on constrained problems are its "
+        "penalised runs re-evaluated on the original problem, feasible solutions only.",
+        "",
+    ]
+    for p in problems:
+        if p in refs:
+            head.append(
+                f"- {p}: reference point {[round(v, 6) for v in refs[p]['ref_point']]}"
+                f" ({refs[p]['rule']})"
+            )
+    head += ["", ""]
+    text = "\n".join(head) + table(data, problems, algorithms)
+    curves = convergence(out, problems, algorithms)
+    if plot_convergence(curves, problems, algorithms, out / "convergence.png"):
+        text += "\n![median HV against evaluations](convergence.png)\n"
+    atomic_write_text(out / "summary.md", text)
+    return text

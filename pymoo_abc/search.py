@@ -1,0 +1,89 @@
+"""The neighbour move of the employed and onlooker bees, vectorised over a batch.
+
+For bee ``r`` working on source ``i`` with partner ``k != i`` and guide ``a`` (a random member of
+the external Pareto archive, or the best source in the weighted-sum mode):
+
+.. math:: v_{rj} = x_{ij} + m_{rj}\\,\\big[\\phi_{rj} (x_{ij} - x_{kj})
+          + \\psi_{rj} (a_{j} - x_{ij})\\big], \\qquad \\psi_{rj} \\sim U[0, \\psi_{max}]
+
+The first term is Eq. 6; the second is the gbest-guided ABC pull toward the archive
+(``psi_max = 0`` switches it off). The mask ``m`` moves each dimension with probability
+``dim_rate`` and always at least one, so ``dim_rate -> 0`` is the classic "one dimension per
+move". Values that leave the box are repaired (:func:`repair_bounds`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+REPAIRS = ("clip", "random", "reflect")
+
+
+def move_mask(
+    n: int, n_var: int, dim_rate: float, random_state: np.random.Generator
+) -> np.ndarray:
+    """Boolean mask ``(n, n_var)``: each entry ``True`` w.p. ``dim_rate``, one per row at least."""
+    mask = random_state.random((n, n_var)) < dim_rate
+    mask[np.arange(n), random_state.integers(0, n_var, size=n)] = True
+    return mask
+
+
+def partners(parents: np.ndarray, n_sources: int, random_state: np.random.Generator) -> np.ndarray:
+    """A uniformly random partner ``k != i`` for each parent index ``i``."""
+    return (parents + random_state.integers(1, n_sources, size=len(parents))) % n_sources
+
+
+def neighbour_move(
+    X: np.ndarray,
+    partner: np.ndarray,
+    phi: np.ndarray,
+    mask: np.ndarray,
+    guide: np.ndarray | None = None,
+    psi: np.ndarray | None = None,
+) -> np.ndarray:
+    """Candidates ``v = x + m * (phi (x - x_k) + psi (a - x))`` (no bound handling).
+
+    Parameters
+    ----------
+    X, partner : ndarray, shape (n, n_var)
+        The parents' and partners' positions.
+    phi : ndarray, broadcastable to (n, n_var)
+        Coefficients of Eq. 6.
+    mask : ndarray of bool, shape (n, n_var)
+        Which dimensions move.
+    guide, psi : ndarray, optional
+        Guide positions ``(n, n_var)`` and their pull coefficients.
+    """
+    step = phi * (X - partner)
+    if guide is not None and psi is not None:
+        step = step + psi * (guide - X)
+    return X + np.where(mask, step, 0.0)
+
+
+def repair_bounds(
+    V: np.ndarray,
+    X: np.ndarray,
+    xl: np.ndarray,
+    xu: np.ndarray,
+    method: str,
+    random_state: np.random.Generator,
+) -> np.ndarray:
+    """Bring candidates back into ``[xl, xu]``.
+
+    ``"clip"`` sets a violating value to the bound; ``"random"`` draws it uniformly between the
+    parent's value and the violated bound (it approaches the bound but rarely lands on it);
+    ``"reflect"`` mirrors it at the bound (then clips, for huge steps).
+    """
+    if method == "clip":
+        return np.clip(V, xl, xu)
+    low, high = V < xl, V > xu
+    if method == "random":
+        u = random_state.random(V.shape)
+        V = np.where(low, xl + u * (X - xl), V)
+        V = np.where(high, xu - u * (xu - X), V)
+    elif method == "reflect":
+        V = np.where(low, 2 * xl - V, V)
+        V = np.where(high, 2 * xu - V, V)
+    else:
+        raise ValueError(f"repair: expected one of {REPAIRS}, got {method!r}")
+    return np.clip(V, xl, xu)

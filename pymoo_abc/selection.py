@@ -1,0 +1,93 @@
+"""Greedy selection between each food source and its candidate (vectorised).
+
+Constraint-domination (Deb): a feasible solution beats an infeasible one, of two infeasible ones
+the lower constraint violation wins, and of two feasible ones Pareto dominance decides. In the
+weighted-sum mode the objective matrix is the single column of Eq. 9's scalar cost, so dominance
+reduces to "smaller cost".
+
+When neither dominates the other (two feasible, mutually non-dominated solutions) the ``on_tie``
+policy decides: ``"keep"`` (the default) keeps the parent, ``"replace"`` takes the candidate,
+``"random"`` flips a fair coin. The candidate still reaches the external archive in every case.
+An exact tie (same constraint violation and same objective vector) always takes the candidate,
+as the classic ABC rule "equal or better replaces" does, so the colony can drift on plateaus.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+TIE_POLICIES = ("keep", "replace", "random")
+
+
+def constraint_domination(
+    F_a: np.ndarray, CV_a: np.ndarray, F_b: np.ndarray, CV_b: np.ndarray
+) -> np.ndarray:
+    """Row-wise constraint-domination relation of ``a`` to ``b``.
+
+    Parameters
+    ----------
+    F_a, F_b : ndarray, shape (n, n_obj)
+        Objective vectors.
+    CV_a, CV_b : ndarray, shape (n,)
+        Constraint violations (``<= 0`` is feasible).
+
+    Returns
+    -------
+    ndarray of int, shape (n,)
+        ``1`` where ``a`` dominates ``b``, ``-1`` where ``b`` dominates ``a``, ``0`` otherwise
+        (mutually non-dominated or equal).
+    """
+    F_a, F_b = np.atleast_2d(F_a), np.atleast_2d(F_b)
+    CV_a, CV_b = np.ravel(CV_a), np.ravel(CV_b)
+    feas_a, feas_b = CV_a <= 0, CV_b <= 0
+    a_le, b_le = np.all(F_a <= F_b, axis=1), np.all(F_b <= F_a, axis=1)
+    a_lt, b_lt = np.any(F_a < F_b, axis=1), np.any(F_b < F_a, axis=1)
+    pareto = np.where(a_le & a_lt, 1, np.where(b_le & b_lt, -1, 0))
+    by_cv = np.sign(CV_b - CV_a).astype(int)
+    rel = np.where(feas_a & feas_b, pareto, by_cv)
+    return rel
+
+
+def greedy_replace(
+    F_parent: np.ndarray,
+    CV_parent: np.ndarray,
+    F_cand: np.ndarray,
+    CV_cand: np.ndarray,
+    on_tie: str = "keep",
+    random_state: np.random.Generator | None = None,
+) -> np.ndarray:
+    """Which candidates replace their parents.
+
+    Parameters
+    ----------
+    F_parent, F_cand : ndarray, shape (n, n_obj)
+        Objective vectors (or the scalar cost as one column in the weighted-sum mode).
+    CV_parent, CV_cand : ndarray, shape (n,)
+        Constraint violations.
+    on_tie : {"keep", "replace", "random"}
+        Policy when parent and candidate are mutually non-dominated (see the module docstring).
+    random_state : numpy.random.Generator, optional
+        Needed for ``on_tie="random"``.
+
+    Returns
+    -------
+    ndarray of bool, shape (n,)
+        ``True`` where the candidate takes the parent's place.
+    """
+    if on_tie not in TIE_POLICIES:
+        raise ValueError(f"on_tie: expected one of {TIE_POLICIES}, got {on_tie!r}")
+    F_parent, F_cand = np.atleast_2d(F_parent), np.atleast_2d(F_cand)
+    CV_parent, CV_cand = np.ravel(CV_parent), np.ravel(CV_cand)
+    rel = constraint_domination(F_cand, CV_cand, F_parent, CV_parent)
+    both_feas = (CV_parent <= 0) & (CV_cand <= 0)
+    equal = np.where(both_feas, np.all(F_cand == F_parent, axis=1), CV_cand == CV_parent)
+    tie = (rel == 0) & ~equal
+    if on_tie == "keep":
+        take_tie = np.zeros(len(rel), dtype=bool)
+    elif on_tie == "replace":
+        take_tie = np.ones(len(rel), dtype=bool)
+    else:
+        if random_state is None:
+            raise ValueError("random_state: required by on_tie='random'")
+        take_tie = random_state.random(len(rel)) < 0.5
+    return (rel == 1) | ((rel == 0) & equal) | (tie & take_tie)

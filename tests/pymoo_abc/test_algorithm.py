@@ -1,0 +1,269 @@
+"""AMOABC through minimize, ask/tell, history, callbacks, terminations and bad arguments."""
+
+import numpy as np
+import pytest
+from pymoo.core.callback import Callback
+from pymoo.core.population import Population
+from pymoo.core.problem import Problem
+from pymoo.indicators.hv import HV
+from pymoo.optimize import minimize
+from pymoo.problems import get_problem
+from pymoo.termination import get_termination
+
+from pymoo_abc import AMOABC, AMOABC1Phi
+
+
+def hv(res, ref=1.1):
+    return HV(ref_point=np.full(res.problem.n_obj, ref))(np.atleast_2d(res.F))
+
+
+def run(problem, n_eval=2000, seed=1, **kw):
+    if isinstance(problem, str):
+        problem = get_problem(problem)
+    return minimize(problem, AMOABC(**kw), ("n_eval", n_eval), seed=seed)
+
+
+# ---------------------------------------------------------------- quality floors
+# measured medians are far higher (see the reply / examples/compare_algorithms.py);
+# the floors only catch a broken search.
+
+
+def test_zdt1_quality_floor():
+    res = run("zdt1", 5000)
+    assert res.algorithm.evaluator.n_eval == 5000
+    assert len(res.F) <= 100
+    assert hv(res) > 0.80  # measured ~0.86 at 5,000 evaluations
+
+
+def test_zdt3_quality_floor():
+    assert hv(run("zdt3", 4000)) > 1.15
+
+
+def test_dtlz2_three_objectives():
+    res = run("dtlz2", 3000)
+    assert res.F.shape[1] == 3 and len(res.F) <= 100
+    assert hv(res) > 0.65
+
+
+@pytest.mark.parametrize("name", ["tnk", "bnh"])
+def test_constrained_problems_give_feasible_fronts(name):
+    problem = get_problem(name)
+    res = minimize(problem, AMOABC(), ("n_eval", 2000), seed=2)
+    assert res.F is not None and len(res.F) > 10
+    assert np.all(res.CV <= 0)
+    assert np.all(problem.evaluate(res.X, return_values_of=["G"]) <= 0)
+
+
+class Equality(Problem):
+    """Two objectives on the circle x0^2 + x1^2 = 1 (an equality constraint)."""
+
+    def __init__(self):
+        super().__init__(n_var=2, n_obj=2, n_eq_constr=1, xl=-2.0, xu=2.0)
+
+    def _evaluate(self, x, out, *args, **kwargs):
+        out["F"] = np.column_stack([x[:, 0], x[:, 1]])
+        out["H"] = x[:, 0] ** 2 + x[:, 1] ** 2 - 1
+
+
+def test_equality_constraint():
+    res = minimize(Equality(), AMOABC(), ("n_eval", 3000), seed=1, return_least_infeasible=True)
+    opt = res.algorithm.opt
+    H = Equality().evaluate(opt.get("X"), return_values_of=["H"])
+    if np.any(opt.get("feas")):  # pymoo accepts |H| <= 1e-4 as feasible
+        assert np.all(np.abs(H) <= 1e-4)
+    else:  # or the least infeasible point found
+        assert len(opt) == 1
+    assert np.all(np.abs(H) < 0.05)
+
+
+def test_single_objective():
+    res = run("sphere", 3000)
+    assert np.ndim(res.F) == 1 and res.F[0] < 1e-2
+
+
+# ---------------------------------------------------------------- rules and modes
+
+
+@pytest.mark.parametrize("phi", ["abc", "amoabc1", "amoabc2", "amoabc3", AMOABC1Phi(-0.2, 0.2)])
+def test_every_rule_runs(phi):
+    res = run("zdt1", 1500, phi=phi)
+    assert res.algorithm.evaluator.n_eval == 1500
+    assert hv(res) > 0.02  # random search has HV 0 here: the colony made progress
+
+
+def test_callable_rule_is_called_with_algorithm_and_shape():
+    seen = []
+
+    def rule(algorithm, shape):
+        seen.append(shape)
+        return algorithm.random_state.uniform(-1, 1, size=shape)
+
+    run("zdt1", 300, phi=rule, n_sources=10)
+    assert seen and all(s[1] == 30 for s in seen)
+
+
+def test_amoabc2_needs_a_maximum():
+    with pytest.raises(ValueError, match="amoabc2"):
+        minimize(get_problem("zdt1"), AMOABC(phi="amoabc2"), ("time", 1.0), seed=1)
+
+
+def test_weighted_sum_mode_converges_to_the_weighted_optimum():
+    # ZDT1, w = (0.5, 0.5): minimise f1 + 1 - sqrt(f1) at g = 1 -> f1 = 0.25, cost 0.375
+    res = run("zdt1", 3000, weights=[0.5, 0.5])
+    cost = res.algorithm.pop.get("F") @ np.array([0.5, 0.5])
+    assert 0.375 <= cost.min() < 0.375 + 0.02
+    # the colony concentrates near the weighted optimum instead of spreading over the front
+    assert np.median(cost) < 0.375 + 0.1
+
+
+def test_weighted_mode_fitness_is_eq5():
+    res = run("zdt1", 600, weights=[0.3, 0.7])
+    alg = res.algorithm
+    fit = alg._source_fitness()
+    cost = res.algorithm.pop.get("F") @ np.array([0.3, 0.7])
+    assert np.allclose(fit, 1 / (1 + cost))
+
+
+# ---------------------------------------------------------------- budget and protocol
+
+
+@pytest.mark.parametrize("n_eval", [7, 25, 60, 1013])
+def test_never_more_evaluations_than_allowed(n_eval):
+    res = run("zdt1", n_eval, n_sources=25)
+    assert res.algorithm.evaluator.n_eval == n_eval
+
+
+def test_other_terminations():
+    res = minimize(get_problem("zdt1"), AMOABC(n_sources=10), ("n_gen", 12), seed=1)
+    assert len(res.algorithm.history) == 0 and res.algorithm.n_gen == 13  # 12 cycles done
+    assert res.algorithm.evaluator.n_eval >= 10 + 11 * 20
+    res = minimize(get_problem("zdt2"), AMOABC(n_sources=10), ("time", 0.3), seed=1)
+    assert len(res.F) > 0
+    res = minimize(get_problem("zdt2"), AMOABC(n_sources=10), seed=1)  # default termination
+    assert len(res.F) > 0
+
+
+def test_seed_reproducibility():
+    a, b = run("zdt3", 1200, seed=7), run("zdt3", 1200, seed=7)
+    assert np.array_equal(a.F, b.F) and np.array_equal(a.X, b.X)
+    c = run("zdt3", 1200, seed=8)
+    assert not np.array_equal(a.F, c.F)
+
+
+def test_ask_tell_matches_minimize():
+    problem = get_problem("zdt1")
+    alg = AMOABC(n_sources=10)
+    alg.setup(problem, termination=("n_eval", 400), seed=3)
+    phases = []
+    while alg.has_next():
+        pop = alg.ask()
+        phases.append(alg.phase)
+        assert isinstance(pop, Population) and 0 < len(pop) <= 10
+        F = problem.evaluate(pop.get("X"))
+        pop.set("F", F)
+        alg.evaluator.eval(problem, pop)  # counts the evaluations, F already set
+        alg.tell(infills=pop)
+    res = alg.result()
+    assert alg.evaluator.n_eval == 400
+    ref = minimize(problem, AMOABC(n_sources=10), ("n_eval", 400), seed=3)
+    assert np.array_equal(res.F, ref.F)
+    assert {"employed", "onlooker"} <= set(phases)
+
+
+def test_history_callback_and_verbose(capsys):
+    class Count(Callback):
+        def __init__(self):
+            super().__init__()
+            self.n = 0
+            self.sizes = []
+
+        def notify(self, algorithm):
+            self.n += 1
+            self.sizes.append(len(algorithm.opt))
+
+    cb = Count()
+    res = minimize(
+        get_problem("zdt1"), AMOABC(n_sources=10, limit=5), ("n_eval", 600), seed=1,
+        save_history=True, callback=cb, verbose=True,
+    )
+    assert len(res.history) == cb.n == res.algorithm.n_gen - 1  # pymoo counts one ahead
+    assert all(0 < s <= 100 for s in cb.sizes)
+    out = capsys.readouterr().out
+    assert "n_arch" in out and "n_aband" in out and "igd" in out
+    assert any(h.n_abandoned > 0 for h in res.history)  # limit=5 makes scouts fire
+
+
+def test_scouts_are_bounded_by_n_scouts():
+    res = minimize(
+        get_problem("zdt1"), AMOABC(n_sources=10, limit=1, n_scouts=2), ("n_gen", 20), seed=1,
+        save_history=True,
+    )
+    counts = [h.n_abandoned for h in res.history]
+    assert max(counts) == 2
+
+
+def test_infeasible_only_problem_reports_least_infeasible():
+    class Impossible(Problem):
+        def __init__(self):
+            super().__init__(n_var=2, n_obj=2, n_ieq_constr=1, xl=0.0, xu=1.0)
+
+        def _evaluate(self, x, out, *args, **kwargs):
+            out["F"] = x
+            out["G"] = 1.0 + x.sum(axis=1)  # violated everywhere, least at the origin
+
+    res = minimize(Impossible(), AMOABC(), ("n_eval", 600), seed=1, return_least_infeasible=True)
+    assert len(np.atleast_2d(res.X)) == 1 and res.CV[0] < 1.2
+
+
+# ---------------------------------------------------------------- bad arguments
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"n_sources": 1}, "n_sources"),
+        ({"n_sources": 2.5}, "n_sources"),
+        ({"limit": 0}, "limit"),
+        ({"n_scouts": -1}, "n_scouts"),
+        ({"archive_size": 0}, "archive_size"),
+        ({"phi": "amoabc9"}, "phi"),
+        ({"weights": [0.5, 0.6]}, "weights"),
+        ({"weights": [-0.5, 1.5]}, "weights"),
+        ({"weights": [[0.5, 0.5]]}, "weights"),
+        ({"dim_rate": 1.5}, "dim_rate"),
+        ({"guidance": -1}, "guidance"),
+        ({"on_tie": "coin"}, "on_tie"),
+        ({"repair": "wrap"}, "repair"),
+        ({"sampling": "lhs"}, "sampling"),
+    ],
+)
+def test_bad_values(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        AMOABC(**kwargs)
+
+
+def test_unknown_keyword():
+    with pytest.raises(TypeError, match="pop_size"):
+        AMOABC(pop_size=10)
+
+
+def test_bad_values_at_setup():
+    with pytest.raises(ValueError, match="weights: expected 2"):
+        minimize(get_problem("zdt1"), AMOABC(weights=[0.2, 0.3, 0.5]), ("n_eval", 100))
+    with pytest.raises(ValueError, match="sampling"):
+        minimize(get_problem("zdt1"), AMOABC(sampling=np.random.rand(3, 30)), ("n_eval", 100))
+
+
+def test_sampling_array_and_population():
+    X = np.random.default_rng(0).random((25, 30))
+    res = minimize(get_problem("zdt1"), AMOABC(sampling=X), ("n_eval", 100), seed=1)
+    assert res.algorithm.evaluator.n_eval == 100
+    res = minimize(get_problem("zdt1"), AMOABC(sampling=Population.new(X=X)), ("n_eval", 100))
+    assert len(res.F) > 0
+
+
+def test_minimize_does_not_touch_the_template():
+    alg = AMOABC()
+    minimize(get_problem("zdt1"), alg, ("n_eval", 100), seed=1)
+    assert alg.pareto_archive is None and alg.termination is None
+    assert not hasattr(alg, "archive") or alg.archive is None

@@ -1,0 +1,109 @@
+"""External archive invariants (hypothesis): feasible, non-dominated, duplicate-free, bounded."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+from pymoo.core.population import Population
+
+from pymoo_abc.archive import ParetoArchive, select_archive, truncate, update_archive
+
+
+def dominated_rows(F):
+    le = np.all(F[:, None, :] <= F[None, :, :], axis=2)
+    lt = np.any(F[:, None, :] < F[None, :, :], axis=2)
+    return np.any(le & lt, axis=0)  # row j dominated by some row i
+
+
+@st.composite
+def pools(draw):
+    n = draw(st.integers(1, 60))
+    m = draw(st.integers(2, 4))
+    # small integer grid: many ties, duplicates and shared maxima
+    F = draw(arrays(np.float64, (n, m), elements=st.integers(0, 6).map(float)))
+    CV = draw(arrays(np.float64, (n,), elements=st.sampled_from([0.0, 0.0, 0.0, 0.5, 2.0])))
+    size = draw(st.integers(1, 12))
+    return F, CV, size
+
+
+@settings(max_examples=80, deadline=None)
+@given(pools())
+def test_select_archive_invariants(pool):
+    F, CV, size = pool
+    keep = select_archive(F, CV, size)
+    assert len(keep) == len(np.unique(keep))
+    if not np.any(CV <= 0):
+        assert len(keep) == 1 and CV[keep[0]] == CV.min()
+        return
+    K = F[keep]
+    assert np.all(CV[keep] <= 0)
+    assert 1 <= len(K) <= size
+    assert len(np.unique(K, axis=0)) == len(K)
+    assert not dominated_rows(K).any()
+    # nothing feasible outside dominates an archived point
+    feas = F[CV <= 0]
+    assert not np.any(
+        np.all(feas[:, None] <= K[None], axis=2) & np.any(feas[:, None] < K[None], axis=2)
+    )
+    # the front is kept whole when it fits
+    n_front = len(np.unique(feas[~dominated_rows(feas)], axis=0))
+    assert len(K) == min(size, n_front)
+
+
+@settings(max_examples=40, deadline=None)
+@given(pools(), st.integers(1, 5))
+def test_incremental_archive_matches_invariants(pool, n_batches):
+    F, CV, size = pool
+    arch = ParetoArchive(size)
+    for rows in np.array_split(np.arange(len(F)), n_batches):
+        batch = Population.new(X=F[rows], F=F[rows], G=CV[rows, None])
+        arch.add(batch)
+        assert len(arch) <= size and len(arch) == len(arch.F) == len(arch.X)
+    if arch.feasible:
+        assert not dominated_rows(arch.F).any()
+        assert len(np.unique(arch.F, axis=0)) == len(arch.F)
+        assert np.array_equal(arch.pop.get("F"), arch.F)
+
+
+def test_truncation_keeps_extremes_and_spreads():
+    t = np.linspace(0, 1, 201)
+    F = np.column_stack([t, 1 - np.sqrt(t)])
+    keep = truncate(F, 20)
+    assert len(keep) == 20 and {0, 200} <= set(keep.tolist())
+    gaps = np.diff(np.sort(t[keep]))
+    assert gaps.max() < 5 * gaps.mean()
+
+
+def test_ties_on_an_objective_maximum_do_not_crash():
+    # three objectives, several points share the maximum (and minimum) of objective 3
+    F = np.array(
+        [[0, 5, 3], [1, 4, 3], [2, 3, 3], [3, 2, 3], [4, 1, 3], [5, 0, 3], [2, 2, 0], [1, 1, 3.0]]
+    )
+    F = F[~dominated_rows(F)]
+    for label in (None, "pcd", "mnn", "2nn", "cd"):
+        keep = truncate(F, 3, label)
+        assert len(keep) == 3
+    # a constant objective is ignored rather than divided by zero
+    G = np.column_stack([np.linspace(0, 1, 9), np.linspace(1, 0, 9), np.full(9, 2.0)])
+    assert len(truncate(G, 4)) == 4
+
+
+def test_least_infeasible_fallback_and_recovery():
+    pop = Population.new(X=np.zeros((3, 1)), F=np.ones((3, 2)), G=np.array([[3.0], [1.0], [2.0]]))
+    arch = update_archive(None, pop, 10)
+    assert len(arch) == 1 and arch[0].CV[0] == 1.0
+    feas = Population.new(X=np.ones((1, 1)), F=np.full((1, 2), 9.0), G=np.array([[-1.0]]))
+    arch = update_archive(arch, feas, 10)
+    assert len(arch) == 1 and arch[0].F[0] == 9.0
+
+
+@pytest.mark.parametrize("n_obj", [1, 2, 3])
+def test_update_archive_any_n_obj(n_obj):
+    rng = np.random.default_rng(n_obj)
+    F = rng.random((80, n_obj))
+    pop = Population.new(X=F.copy(), F=F)
+    arch = update_archive(None, pop, 10)
+    assert 1 <= len(arch) <= 10
+    if n_obj == 1:
+        assert len(arch) == 1 and arch[0].F[0] == F.min()
