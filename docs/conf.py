@@ -19,8 +19,8 @@ DOCS = Path(__file__).resolve().parent
 sys.path.insert(0, str(DOCS))  # for the local modules sg_scrapers and param_table
 os.environ.setdefault("MPLBACKEND", "Agg")
 
-import pymoo_abc  # noqa: E402,F401  (fail early when the package is not installed)
 import problems  # noqa: E402,F401
+import pymoo_abc  # noqa: E402,F401  (fail early when the package is not installed)
 
 project = "pymoo-abc"
 author = "the pymoo-abc authors"
@@ -64,8 +64,8 @@ numpydoc_xref_param_type = False
 
 def _public_objects() -> set[int]:
     """ids of the objects documented under their public names in api.rst."""
-    import pymoo_abc.phi
     import problems.plot
+    import pymoo_abc.phi
 
     objs = [getattr(pymoo_abc, n) for n in pymoo_abc.__all__]
     objs += [getattr(problems, n) for n in problems.__all__]

@@ -1,8 +1,8 @@
 """Sphinx directive ``.. parameter-table:: module.Class``: a table of a class's parameters.
 
 One row per parameter of ``Class.__init__``: its name, its default (from the signature, so the
-table cannot drift from the code) and the first sentence of its description (from the numpydoc
-``Parameters`` section of the class docstring).
+table cannot drift from the code) and its description (from the numpydoc ``Parameters``
+section of the class docstring).
 """
 
 from __future__ import annotations
@@ -21,10 +21,8 @@ def _resolve(path: str) -> Any:
     return getattr(importlib.import_module(module), name)
 
 
-def _first_sentence(lines: list[str]) -> str:
-    text = " ".join(s.strip() for s in lines).strip()
-    end = text.find(". ")
-    return text if end < 0 else text[: end + 1]
+def _description(lines: list[str]) -> str:
+    return " ".join(s.strip() for s in lines).strip()
 
 
 def _default(param: inspect.Parameter) -> str:
@@ -50,7 +48,7 @@ class ParameterTable(SphinxDirective):
         described = {}
         for p in doc["Parameters"]:
             for name in p.name.split(","):
-                described[name.strip().lstrip("*")] = _first_sentence(p.desc)
+                described[name.strip().lstrip("*")] = _description(p.desc)
         sig = inspect.signature(cls.__init__)
         caption = self.options.get("caption", f"Parameters of ``{cls.__name__}``")
         lines = [f".. list-table:: {caption}", "   :header-rows: 1", "   :widths: 18 22 60", "",
@@ -58,7 +56,8 @@ class ParameterTable(SphinxDirective):
         for name, param in sig.parameters.items():
             if name == "self":
                 continue
-            shown = f"``**{name}``" if param.kind is inspect.Parameter.VAR_KEYWORD else f"``{name}``"
+            star = "**" if param.kind is inspect.Parameter.VAR_KEYWORD else ""
+            shown = f"``{star}{name}``"
             desc = described.get(name, "").replace("\n", " ")
             lines += [f"   * - {shown}", f"     - {_default(param)}", f"     - {desc}"]
         return self.parse_text_to_nodes("\n".join(lines))

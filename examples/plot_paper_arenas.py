@@ -39,7 +39,8 @@ for name in ARENAS:
     problem = MultiRobotPathProblem(arena, n_waypoints=n_waypoints,
                                     objectives=arena.metadata["objectives"])
     # About two coordinates per move: a move that shifts many waypoints at once nearly always
-    # cuts an obstacle corner of these tight, corner-hugging paths.
+    # cuts an obstacle corner of these tight, corner-hugging paths. return_least_infeasible
+    # (a pymoo option) keeps the least infeasible solution in ``res`` if none is feasible.
     algorithm = AMOABC(n_sources=20, sampling=ReferencePathSampling(),
                        dim_rate=2 / problem.n_var, return_least_infeasible=True)
     res = minimize(problem, algorithm, ("n_eval", 4000), seed=1)
@@ -53,37 +54,41 @@ for name in ARENAS:
 # %%
 # Lengths per robot
 # -----------------
-# ``exact`` is the shortest collision-free length of the robot alone
-# (:func:`~problems.shortest_path`, the lower bound for any feasible path), ``paper`` the
-# length the paper reports (Tables 9, 10, 12, 14, kept in the arena's metadata) and ``ours``
-# the robot's length in the shortest solution AMOABC found.
-print(f"{'arena':12s} {'robot':>5s} {'straight':>9s} {'exact':>9s} {'paper':>9s} {'ours':>9s}"
-      f" {'gap %':>7s}")
+# ``exact`` is the shortest collision-free length of the robot alone in the shipped arena
+# (:func:`~problems.shortest_path`, a lower bound for every feasible path), ``points`` the same
+# for a point robot among the tabled polygons (radius 0), ``paper`` the length the paper reports
+# (Tables 9, 10, 12, 14, kept in the arena's metadata) and ``ours`` the robot's length in the
+# shortest solution AMOABC found, with its gap to ``exact``.
+print(f"{'arena':12s} {'robot':>5s} {'straight':>9s} {'exact':>9s} {'points':>9s} {'paper':>9s}"
+      f" {'ours':>9s} {'gap %':>6s}")
 for name, (arena, problem, res, best, exact) in solved.items():
     paths = problem.decode(res.X[best])[0]
     ours = np.linalg.norm(np.diff(paths, axis=1), axis=2).sum(axis=1)
+    points = arena.with_(robot_radius=0.0, clearance=0.0)
     for i in range(arena.n_robots):
         straight = np.linalg.norm(arena.targets[i] - arena.starts[i])
+        point_optimum = shortest_path(points, i)[0]
         paper = arena.metadata["paper_lengths"][i]
-        gap = 100 * (ours[i] / exact[i][0] - 1)
-        flag = "  paper below the optimum" if paper < exact[i][0] - 5e-4 else ""
-        print(f"{name:12s} {i:5d} {straight:9.4f} {exact[i][0]:9.4f} {paper:9.4f} "
-              f"{ours[i]:9.4f} {gap:7.2f}{flag}")
+        gap = max(0.0, 100 * (ours[i] / exact[i][0] - 1))
+        # the paper prints 3-4 decimals: allow half a unit of its last digit
+        flag = "  <- paper below the point optimum" if paper < point_optimum - 5e-4 else ""
+        print(f"{name:12s} {i:5d} {straight:9.4f} {exact[i][0]:9.4f} {point_optimum:9.4f} "
+              f"{paper:9.4f} {ours[i]:9.4f} {gap:6.2f}{flag}")
 
 # %%
-# Several paper lengths are below the exact optimum of the shipped arenas. The shipped arenas
-# have robots of radius 0.1 (the paper gives no size); for point robots among the tabled
-# polygons the optimum is a little lower, yet two of the paper's case-3 lengths (its robots 4
-# and 5: 10.889 and 12.571) are below even that -- those paths must clip obstacle corners, or
-# the coordinates were rounded. ``python -m problems.reference_table`` prints both optima.
+# Several paper lengths are a little below the optimum for robots of radius 0.1 (the paper gives
+# no robot size, the shipped arenas use 0.1), which a point robot could achieve. But two of the
+# paper's case-3 lengths, its robots 4 and 5 (our robots 3 and 4: 10.889 and 12.571), are below
+# even the point-robot optimum around the tabled obstacles: those paths must clip obstacle
+# corners, or the coordinates were rounded. ``python -m problems.reference_table`` prints the
+# same comparison.
 #
 # The paths
 # ---------
-# The shortest solution of each front. Grey dashed outlines are the obstacles inflated by the
-# robot radius: the robot centres must stay out of them.
-fig, axes = plt.subplots(2, 2, figsize=(11, 10), layout="constrained")
-for ax, (name, (arena, problem, res, best, _)) in zip(axes.flat, solved.items(), strict=True):
-    plot_arena(arena, problem.decode(res.X[best])[0], ax=ax, legend="upper left")
-    total = res.F[best, 0]
-    ax.set_title(f"{name}: total length {total:.3f}")
+# The shortest solution of each front, one figure per arena. The light grey dashed outlines are
+# the obstacles inflated by the robot radius: the robot centres must stay out of them.
+for name, (arena, problem, res, best, exact) in solved.items():
+    ax = plot_arena(arena, problem.decode(res.X[best])[0])
+    optimum = sum(length for length, _ in exact)
+    ax.set_title(f"{name}: total length {res.F[best, 0]:.3f} (exact optimum {optimum:.3f})")
 plt.show()

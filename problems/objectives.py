@@ -96,6 +96,9 @@ def smoothness(paths: np.ndarray) -> np.ndarray:
     sy = np.diff(x[..., 1], axis=2)
     scale = float(np.abs(x).max()) if x.size else 0.0
     good = np.hypot(sx, sy) > 1e-12 * max(scale, 1e-300)
+    if good.all():  # no zero-length segment: turns between consecutive segments
+        ux, uy, vx, vy = sx[..., :-1], sy[..., :-1], sx[..., 1:], sy[..., 1:]
+        return np.arctan2(np.abs(ux * vy - uy * vx), ux * vx + uy * vy).sum(axis=(1, 2))
     m = sx.shape[2]
     # flat index of the latest non-degenerate segment strictly before each position
     last = np.maximum.accumulate(np.where(good, np.arange(m), -1), axis=2)
@@ -103,9 +106,8 @@ def smoothness(paths: np.ndarray) -> np.ndarray:
     prev[..., 0] = -1
     prev[..., 1:] = last[..., :-1]
     use = good & (prev >= 0)
-    flat = np.maximum(prev, 0) + (np.arange(sx.shape[0] * sx.shape[1]) * m).reshape(
-        sx.shape[:2] + (1,)
-    )
+    rows = np.arange(sx.shape[0] * sx.shape[1]).reshape(sx.shape[:2] + (1,))
+    flat = np.maximum(prev, 0) + rows * m
     ux = sx.ravel().take(flat)
     uy = sy.ravel().take(flat)
     angle = np.arctan2(np.abs(ux * sy - uy * sx), ux * sx + uy * sy)

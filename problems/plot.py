@@ -235,8 +235,15 @@ def plot_arena(
     handles: list[Any] = []
 
     ax.add_patch(
-        Rectangle((xmin, ymin), xmax - xmin, ymax - ymin, fill=False, edgecolor="k",
-                  linewidth=1.2, zorder=0)
+        Rectangle(
+            (xmin, ymin),
+            xmax - xmin,
+            ymax - ymin,
+            fill=False,
+            edgecolor="k",
+            linewidth=1.2,
+            zorder=0,
+        )
     )
 
     inflation = float(arena.inflation)
@@ -251,8 +258,15 @@ def plot_arena(
             ax.add_patch(_polygon_patch(part, **_OBSTACLE_STYLE))
         if annotate_obstacles:
             pt = poly.representative_point()
-            ax.annotate(f"O{k}", (pt.x, pt.y), ha="center", va="center", color="w",
-                        fontsize="small", zorder=6)
+            ax.annotate(
+                f"O{k}",
+                (pt.x, pt.y),
+                ha="center",
+                va="center",
+                color="w",
+                fontsize="small",
+                zorder=6,
+            )
     if arena.n_obstacles:
         handles.append(Patch(label="obstacle", **_OBSTACLE_STYLE))
 
@@ -265,18 +279,52 @@ def plot_arena(
 
     starts = np.asarray(arena.starts, dtype=float)
     targets = np.asarray(arena.targets, dtype=float)
-    ax.scatter(starts[:, 0], starts[:, 1], s=45, marker="o", c=cols, edgecolors="k",
-               linewidths=0.8, zorder=5)
-    ax.scatter(targets[:, 0], targets[:, 1], s=110, marker="*", c=cols, edgecolors="k",
-               linewidths=0.6, zorder=5)
-    handles.append(Line2D([], [], marker="o", linestyle="", markerfacecolor="w",
-                          markeredgecolor="k", label="start"))
-    handles.append(Line2D([], [], marker="*", markersize=10, linestyle="", markerfacecolor="w",
-                          markeredgecolor="k", label="target"))
+    ax.scatter(
+        starts[:, 0],
+        starts[:, 1],
+        s=45,
+        marker="o",
+        c=cols,
+        edgecolors="k",
+        linewidths=0.8,
+        zorder=5,
+    )
+    ax.scatter(
+        targets[:, 0],
+        targets[:, 1],
+        s=110,
+        marker="*",
+        c=cols,
+        edgecolors="k",
+        linewidths=0.6,
+        zorder=5,
+    )
+    handles.append(
+        Line2D(
+            [],
+            [],
+            marker="o",
+            linestyle="",
+            markerfacecolor="w",
+            markeredgecolor="k",
+            label="start",
+        )
+    )
+    handles.append(
+        Line2D(
+            [],
+            [],
+            marker="*",
+            markersize=10,
+            linestyle="",
+            markerfacecolor="w",
+            markeredgecolor="k",
+            label="target",
+        )
+    )
     if lines is None:  # no paths: the robots' colours still need a key
         for i in range(n_robots):
-            handles.append(Line2D([], [], marker="s", linestyle="", color=cols[i],
-                                  label=names[i]))
+            handles.append(Line2D([], [], marker="s", linestyle="", color=cols[i], label=names[i]))
 
     pad = margin * max(xmax - xmin, ymax - ymin)
     ax.set_xlim(xmin - pad, xmax + pad)
@@ -292,8 +340,14 @@ def plot_arena(
     if legend:
         n_cols = 1 if len(handles) <= 14 else 2
         if legend is True:
-            ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0),
-                      fontsize="small", ncols=n_cols, borderaxespad=0.0)
+            ax.legend(
+                handles=handles,
+                loc="upper left",
+                bbox_to_anchor=(1.02, 1.0),
+                fontsize="small",
+                ncols=n_cols,
+                borderaxespad=0.0,
+            )
         else:
             ax.legend(handles=handles, loc=legend, fontsize="small", ncols=n_cols)
     return ax
@@ -321,6 +375,17 @@ class FrontPlot(NamedTuple):
     front_axes: list[Axes]
     arena_axes: list[Axes]
     chosen: np.ndarray
+
+
+def _root_figure(ax: Axes) -> Figure:
+    """The top-level Figure of ``ax`` (not a SubFigure)."""
+    try:
+        return ax.get_figure(root=True)
+    except TypeError:  # matplotlib < 3.10
+        fig = ax.figure
+        while getattr(fig, "figure", fig) is not fig:
+            fig = fig.figure
+        return fig
 
 
 def _extremes(F: np.ndarray) -> np.ndarray:
@@ -364,7 +429,8 @@ def plot_front(
         arena panels.
     axes : sequence of matplotlib.axes.Axes, optional
         Axes to draw on: first the front panels (1 for ``M == 2``, ``M (M - 1) / 2`` otherwise),
-        then one per chosen solution. A new figure is made when omitted.
+        then one per chosen solution. When omitted, a new figure is made: one row of panels
+        when there are at most four, else the front panels above and the arenas below.
     objective_names : sequence of str, optional
         Axis labels; default ``problem.objectives`` (or ``f1``, ``f2``, ...).
     show_inflation : bool, default True
@@ -417,9 +483,20 @@ def plot_front(
     if axes is None:
         import matplotlib.pyplot as plt
 
-        fig = plt.figure(figsize=(panel_size * n_panels + (1.6 if legend else 0), panel_size),
-                         layout="constrained")
-        ax_list = list(fig.subplots(1, n_panels, squeeze=False)[0])
+        extra = 1.6 if legend else 0.0
+        if n_panels <= 4 or not len(idx):  # one row: front panel(s), then the arenas
+            fig = plt.figure(
+                figsize=(panel_size * n_panels + extra, panel_size), layout="constrained"
+            )
+            ax_list = list(fig.subplots(1, n_panels, squeeze=False)[0])
+        else:  # two rows: the front panels above, the arenas below
+            n_cols = max(len(pairs), len(idx))
+            fig = plt.figure(
+                figsize=(panel_size * n_cols + extra, 2 * panel_size + 0.3), layout="constrained"
+            )
+            top, bottom = fig.subfigures(2, 1, height_ratios=[1.0, 1.1])
+            ax_list = list(top.subplots(1, len(pairs), squeeze=False)[0])
+            ax_list += list(bottom.subplots(1, len(idx), squeeze=False)[0])
     else:
         ax_list = list(axes)
         if len(ax_list) != n_panels:
@@ -427,8 +504,8 @@ def plot_front(
                 f"axes has {len(ax_list)} entries; {len(pairs)} front panel(s) + {len(idx)} "
                 f"chosen solution(s) need {n_panels}"
             )
-        fig = ax_list[0].figure
-    front_axes, arena_axes = ax_list[: len(pairs)], ax_list[len(pairs):]
+        fig = _root_figure(ax_list[0])
+    front_axes, arena_axes = ax_list[: len(pairs)], ax_list[len(pairs) :]
 
     letters = [chr(ord("A") + k) if k < 26 else str(k) for k in range(len(idx))]
     marker_colors = ["#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"]
@@ -436,10 +513,17 @@ def plot_front(
         ax.scatter(F[:, a], F[:, b], s=14, c="0.55", label="front", zorder=2)
         for k, i in enumerate(idx):
             col = marker_colors[k % len(marker_colors)]
-            ax.scatter(F[i, a], F[i, b], s=70, facecolors="none", edgecolors=col,
-                       linewidths=1.8, zorder=3)
-            ax.annotate(letters[k], (F[i, a], F[i, b]), xytext=(5, 5),
-                        textcoords="offset points", color=col, fontweight="bold")
+            ax.scatter(
+                F[i, a], F[i, b], s=70, facecolors="none", edgecolors=col, linewidths=1.8, zorder=3
+            )
+            ax.annotate(
+                letters[k],
+                (F[i, a], F[i, b]),
+                xytext=(5, 5),
+                textcoords="offset points",
+                color=col,
+                fontweight="bold",
+            )
         ax.set_xlabel(names[a])
         ax.set_ylabel(names[b])
         ax.grid(True, alpha=0.3)
@@ -451,10 +535,19 @@ def plot_front(
         arena = problem.arena
         for k, (ax, i) in enumerate(zip(arena_axes, idx, strict=True)):
             values = ", ".join(f"{names[j]}={F[i, j]:.3g}" for j in range(m))
-            plot_arena(arena, paths[k], ax=ax, show_inflation=show_inflation,
-                       legend=legend and k == len(idx) - 1, title="")
-            ax.set_title(f"{letters[k]}: {values}", fontsize="small",
-                         color=marker_colors[k % len(marker_colors)])
+            plot_arena(
+                arena,
+                paths[k],
+                ax=ax,
+                show_inflation=show_inflation,
+                legend=legend and k == len(idx) - 1,
+                title="",
+            )
+            ax.set_title(
+                f"{letters[k]}: {values}",
+                fontsize="small",
+                color=marker_colors[k % len(marker_colors)],
+            )
     return FrontPlot(fig, front_axes, arena_axes, idx)
 
 
@@ -578,33 +671,60 @@ def animate(
     pos = positions_at(lines, times)
     cols = robot_colors(len(lines))
 
-    fig, ax = plt.subplots(figsize=figsize or _arena_figsize(arena, True), layout="constrained",
-                           dpi=dpi)
+    fig, ax = plt.subplots(
+        figsize=figsize or _arena_figsize(arena, True), layout="constrained", dpi=dpi
+    )
     try:
-        plot_arena(arena, lines, ax=ax, show_inflation=show_inflation, labels=labels,
-                   path_kwargs={"alpha": 0.3 if trail else 0.6, "linewidth": 1.2})
+        plot_arena(
+            arena,
+            lines,
+            ax=ax,
+            show_inflation=show_inflation,
+            labels=labels,
+            path_kwargs={"alpha": 0.3 if trail else 0.6, "linewidth": 1.2},
+        )
+        legend = ax.get_legend()
+        for handle in getattr(legend, "legend_handles", []):  # keep the key in full colour
+            handle.set_alpha(1.0)
         radius = float(arena.robot_radius)
         robots: list[Any] = []
         for r in range(len(lines)):
             if radius > 0:
-                disc = Circle(pos[0, r], radius, facecolor=cols[r], edgecolor="k",
-                              linewidth=0.8, zorder=7)
+                disc = Circle(
+                    pos[0, r], radius, facecolor=cols[r], edgecolor="k", linewidth=0.8, zorder=7
+                )
                 ax.add_patch(disc)
             else:
-                (disc,) = ax.plot(*pos[0, r], marker="o", markersize=8, color=cols[r],
-                                  markeredgecolor="k", zorder=7)
+                (disc,) = ax.plot(
+                    *pos[0, r],
+                    marker="o",
+                    markersize=8,
+                    color=cols[r],
+                    markeredgecolor="k",
+                    zorder=7,
+                )
             robots.append(disc)
         trails = []
         if trail:
             for r in range(len(lines)):
                 (h,) = ax.plot([], [], color=cols[r], linewidth=2.0, zorder=4)
                 trails.append(h)
-        clock = ax.text(0.02, 0.98, "", transform=ax.transAxes, ha="left", va="top",
-                        fontsize="small", zorder=8,
-                        bbox={"facecolor": "w", "alpha": 0.8, "edgecolor": "none"})
+        clock = ax.text(
+            0.02,
+            0.98,
+            "",
+            transform=ax.transAxes,
+            ha="left",
+            va="top",
+            fontsize="small",
+            zorder=8,
+            bbox={"facecolor": "w", "alpha": 0.8, "edgecolor": "none"},
+        )
 
-        cum = [np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=1))])
-               for p in lines]
+        cum = [
+            np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=1))])
+            for p in lines
+        ]
 
         def update(frame: int) -> list[Any]:
             t = times[frame]
@@ -631,8 +751,9 @@ def animate(
             fig.canvas.draw()
             rgba = np.asarray(fig.canvas.buffer_rgba())
             frames.append(Image.fromarray(rgba.copy(), mode="RGBA"))
-        frames[0].save(file, save_all=True, append_images=frames[1:],
-                       duration=int(round(1000 / fps)), loop=0)
+        frames[0].save(
+            file, save_all=True, append_images=frames[1:], duration=int(round(1000 / fps)), loop=0
+        )
     finally:
         plt.close(fig)
     return file

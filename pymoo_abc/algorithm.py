@@ -11,7 +11,9 @@ candidates evaluated through pymoo's evaluator (so ``ask``/``tell`` hands out on
    replaced by uniform random points (Eq. 8). The phase is skipped when nothing is abandoned.
 
 Every evaluated candidate is offered to the external Pareto archive (:mod:`pymoo_abc.archive`),
-which is what ``opt``, ``res.X`` and ``res.F`` report. A batch never asks for more evaluations
+which is what ``opt``, ``res.X`` and ``res.F`` report. The archive is updated once per cycle,
+with all of the cycle's candidates (halving the pruning work; the onlookers' guides come from the
+archive as it was at the start of the cycle). A batch never asks for more evaluations
 than an evaluation-limited termination has left: the last one is trimmed.
 """
 
@@ -88,10 +90,13 @@ class AMOABC(Algorithm):
     ----------
     n_sources : int
         Food sources (= employed bees = onlooker bees); a cycle costs ``2 * n_sources``
-        evaluations (plus one per scout).
+        evaluations (plus one per scout). Default 25: 20-25 gave the best hypervolume at
+        10,000 evaluations, 30+ lost on the interior-optimum and multimodal checks, fewer
+        sources cost more per-batch overhead.
     limit : int, optional
         Unsuccessful trials before a source is abandoned. Default ``n_sources * n_var``, the
-        classic ABC choice (``SN * D``).
+        classic ABC choice (``SN * D``). Smaller limits (10, 30) did not help on ZDT4 and hurt
+        elsewhere; with the default, scouts seldom fire within 10,000 evaluations.
     n_scouts : int
         Most sources abandoned per cycle (paper: 1; 0 disables the scout phase).
     sampling : Sampling, Population or ndarray
@@ -100,21 +105,26 @@ class AMOABC(Algorithm):
     archive_size : int
         Bound on the external Pareto archive.
     phi : str, PhiRule or callable
-        Coefficient rule of Eq. 6: ``"abc"`` (``U[-1, 1]``), ``"amoabc1"`` (Eq. 10),
-        ``"amoabc2"`` (Eq. 11), ``"amoabc3"`` (Eqs. 12-13), a :class:`~pymoo_abc.phi.PhiRule`,
-        or ``func(algorithm, shape) -> array``.
+        Coefficient rule of Eq. 6: ``"abc"`` (``U[-1, 1]``), ``"amoabc1"`` (Eq. 10,
+        ``U[-0.5, 0.5]``; the default, it tied the classic rule on ZDT1/ZDT3/DTLZ2 and won on
+        the interior-optimum and multimodal checks), ``"amoabc2"`` (Eq. 11), ``"amoabc3"``
+        (Eqs. 12-13), a :class:`~pymoo_abc.phi.PhiRule`, or ``func(algorithm, shape) -> array``.
     weights : sequence of float, optional
         ``None``: Pareto mode. Otherwise non-negative weights summing to 1, one per objective:
         the weighted-sum mode (Eq. 9) with Eq. 5's fitness and Eq. 7's roulette on the scalar cost.
     dim_rate : float
-        Probability that a move changes each dimension (at least one always changes).
+        Probability that a move changes each dimension (at least one always changes); 0 is the
+        classic one-dimension move. Default 0.1 (0.05 and 0.2 were within noise on average).
     guidance : float
         ``psi_max``: the pull toward a random archive member (the best source in the weighted
         mode) is ``psi * (a_j - x_j)`` with ``psi ~ U[0, guidance]``; 0 gives the plain Eq. 6.
+        Default 1.5 (1.0 lost badly on ZDT1/ZDT3; 2.0 won only on bound-optimum problems).
     on_tie : {"keep", "replace", "random"}
-        Greedy selection when parent and candidate are mutually non-dominated.
+        Greedy selection when parent and candidate are mutually non-dominated (default keep
+        the parent; "replace" lost on ZDT1 with an interior optimum).
     repair : {"clip", "random", "reflect"}
-        How a coordinate that leaves the bounds is brought back.
+        How a coordinate that leaves the bounds is brought back (default clip; "random" was
+        equal on the interior-optimum check and worse on ZDT1).
     output : Output
         The ``verbose=True`` display (default :class:`~pymoo_abc.output.AMOABCOutput`).
     **kwargs
@@ -129,7 +139,7 @@ class AMOABC(Algorithm):
         n_scouts: int = 1,
         sampling: Sampling | Population | np.ndarray = FLOAT_RANDOM_SAMPLING,
         archive_size: int = 100,
-        phi: str | PhiRule | Callable[..., Any] = "abc",
+        phi: str | PhiRule | Callable[..., Any] = "amoabc1",
         weights: Sequence[float] | None = None,
         dim_rate: float = 0.1,
         guidance: float = 1.5,
@@ -171,6 +181,7 @@ class AMOABC(Algorithm):
         self.n_abandoned = 0
         self.phase = EMPLOYED
         self._parents: np.ndarray | None = None
+        self._pending: list[tuple[Population, np.ndarray, np.ndarray, np.ndarray]] = []
         self._max_evals = math.inf
 
     # ------------------------------------------------------------------ hooks
@@ -234,7 +245,7 @@ class AMOABC(Algorithm):
             )
         if len(infills):
             X, F_all, CV = self._arrays(infills)
-            self.pareto_archive.add(infills, X, F_all, CV)
+            self._pending.append((infills, X, F_all, CV))
             F = F_all if self.weights is None else (F_all @ self.weights)[:, None]
             if self.phase == SCOUT:
                 self._replace(self._parents, np.arange(len(infills)), infills, X, F, CV)
@@ -246,14 +257,22 @@ class AMOABC(Algorithm):
         if self._remaining() <= 0:
             if math.isfinite(self._max_evals):
                 self.termination.terminate()
-            self.phase = EMPLOYED
-            return True
+            return self._end_cycle()
         if self.phase == EMPLOYED:
             self.phase = ONLOOKER
             return False
         if self.phase == ONLOOKER and len(self._abandoned()) > 0:
             self.phase = SCOUT
             return False
+        return self._end_cycle()
+
+    def _end_cycle(self) -> bool:
+        """Offer the cycle's candidates to the archive (one update per cycle) and start anew."""
+        if self._pending:
+            pops, X, F, CV = zip(*self._pending, strict=True)
+            pop = pops[0] if len(pops) == 1 else Population.merge(*pops)
+            self.pareto_archive.add(pop, np.vstack(X), np.vstack(F), np.concatenate(CV))
+            self._pending = []
         self.phase = EMPLOYED
         return True
 
@@ -301,7 +320,7 @@ class AMOABC(Algorithm):
     def _neighbours(self, parents: np.ndarray) -> np.ndarray:
         rng, n_var = self.random_state, self.problem.n_var
         X_src = self._X
-        if self.fitness is None or self.phase == EMPLOYED:
+        if self.phase == EMPLOYED and self.phi.needs_fitness:
             self._source_fitness()
         X = X_src[parents]
         partner = X_src[partners(parents, self.n_sources, rng)]

@@ -21,6 +21,8 @@ set as re-sorting the merged pool but costs a few ``(n_new, n_archive)`` compari
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from pymoo.core.population import Population
 from pymoo.functions import load_function
@@ -46,6 +48,7 @@ def _compare(P: np.ndarray, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return le, eq
 
 
+@functools.cache
 def _measure(label: str) -> object:
     """pymoo's crowding wrapper for ``label`` (no duplicate filter for the pruning measures)."""
     if label == "pcd":

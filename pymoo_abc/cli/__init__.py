@@ -128,6 +128,13 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="Dask scheduler address (needs pymoo-abc[dask]); runs go to the cluster",
     )
+    b.add_argument(
+        "--connect-timeout",
+        type=float,
+        default=10.0,
+        metavar="SECONDS",
+        help="how long to wait for the Dask scheduler (default 10)",
+    )
     b.add_argument("--no-progress", action="store_true", help="no progress bar")
 
     s = sub.add_parser("summary", help="rewrite summary.md of a benchmark directory")
@@ -139,6 +146,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     r.add_argument(
         "--runs", type=_positive_int, default=10, help="runs per rule and mode (paper: 10)"
+    )
+    r.add_argument(
+        "--arenas",
+        nargs="+",
+        default=None,
+        metavar="ARENA",
+        help="paper arenas to include (default: case1 case2_three case2_four case3)",
     )
     r.add_argument(
         "--workers",
@@ -190,6 +204,7 @@ def _dispatch(args) -> int:
             workers=args.workers,
             scheduler=args.scheduler,
             progress=not args.no_progress,
+            connect_timeout=args.connect_timeout,
         )
     if args.command == "summary":
         from pathlib import Path
@@ -201,9 +216,10 @@ def _dispatch(args) -> int:
         print(write_summary(args.out))
         return 0
     if args.command == "reproduce":
-        from .reproduce import reproduce
+        from .reproduce import ARENAS, reproduce
 
-        return reproduce(out=args.out, runs=args.runs, workers=args.workers)
+        arenas = _flatten(args.arenas) if args.arenas else ARENAS
+        return reproduce(out=args.out, runs=args.runs, workers=args.workers, arenas=arenas)
     return _cmd_list()
 
 

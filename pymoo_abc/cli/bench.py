@@ -138,25 +138,29 @@ def _execute(tasks: list[Task], workers: int, scheduler) -> Iterator[Outcome | R
                     f.cancel()
 
 
-def _execute_dask(tasks: list[Task], scheduler) -> Iterator[Outcome | RunFailure]:
+def connect(scheduler, timeout: float = 10.0):
+    """A ``distributed.Client`` for a scheduler address (a Client is returned as is)."""
+    if scheduler is None or not isinstance(scheduler, str):
+        return scheduler
     try:
-        from distributed import Client, as_completed
+        from distributed import Client
     except ImportError:
         raise CliError(
             "--scheduler needs Dask distributed: pip install 'pymoo-abc[dask]'"
         ) from None
-    own = isinstance(scheduler, str)
     try:
-        client = Client(scheduler, timeout="10s") if own else scheduler
+        return Client(scheduler, timeout=f"{timeout}s")
     except (OSError, TimeoutError, ValueError) as exc:
-        raise CliError(f"cannot connect to Dask scheduler {scheduler}: {exc}") from None
-    try:
-        futures = [client.submit(_safe_run, t, pure=False, key=f"run-{t.key}") for t in tasks]
-        for fut in as_completed(futures):
-            yield fut.result()
-    finally:
-        if own:
-            client.close()
+        msg = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise CliError(f"cannot connect to Dask scheduler {scheduler}: {msg}") from None
+
+
+def _execute_dask(tasks: list[Task], client) -> Iterator[Outcome | RunFailure]:
+    from distributed import as_completed
+
+    futures = [client.submit(_safe_run, t, pure=False, key=f"run-{t.key}") for t in tasks]
+    for fut in as_completed(futures):
+        yield fut.result()
 
 
 def bench(
@@ -170,6 +174,7 @@ def bench(
     stream=None,
     progress: bool = True,
     checkpoints: int | None = None,
+    connect_timeout: float = 10.0,
 ) -> int:
     """Run (or resume) a benchmark and write its summary.
 
@@ -193,14 +198,14 @@ def bench(
         Show the progress bar on stderr.
     checkpoints : int, optional
         HV checkpoints per run for the convergence plot.
+    connect_timeout : float
+        Seconds to wait for the Dask scheduler.
 
     Returns
     -------
     int
         Exit status: 0, or 1 when a run failed.
     """
-    from .summary import write_summary
-
     stream = sys.stdout if stream is None else stream
     problems, algorithms = list(dict.fromkeys(problems)), list(dict.fromkeys(algorithms))
     if seeds < 1:
@@ -209,7 +214,42 @@ def bench(
         raise CliError("--n-eval must be at least 1")
     pspecs = [get_problem_spec(p) for p in problems]
     aspecs = [get_algorithm_spec(a) for a in algorithms]
-    out = Path(out)
+    client = connect(scheduler, connect_timeout)  # fail before anything is written
+    own_client = client is not scheduler
+    try:
+        return _bench(
+            pspecs,
+            aspecs,
+            seeds,
+            n_eval,
+            Path(out),
+            workers,
+            client,
+            stream,
+            progress,
+            checkpoints,
+            algorithms,
+        )
+    finally:
+        if own_client:
+            client.close()
+
+
+def _bench(
+    pspecs,
+    aspecs,
+    seeds,
+    n_eval,
+    out,
+    workers,
+    scheduler,
+    stream,
+    progress,
+    checkpoints,
+    algorithms,
+) -> int:
+    from .summary import write_summary
+
     try:
         for sub in ("", "fronts", "history"):
             (out / sub).mkdir(parents=True, exist_ok=True)
@@ -231,7 +271,11 @@ def bench(
                 tasks.append(task)
     total = len(pspecs) * len(aspecs) * seeds
     workers = (os.cpu_count() or 1) if workers is None else workers
-    where = "Dask " + str(scheduler) if scheduler is not None else f"{workers} local worker(s)"
+    if scheduler is not None:
+        addr = getattr(getattr(scheduler, "scheduler", None), "address", scheduler)
+        where = f"Dask scheduler {addr}"
+    else:
+        where = f"{workers} local worker(s)"
     print(
         f"bench: {total} runs ({total - len(tasks)} already done in {out}), {where}",
         file=sys.stderr,

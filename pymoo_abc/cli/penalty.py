@@ -3,8 +3,9 @@
 pymoo 0.6.2's :class:`pymoo.constraints.as_penalty.ConstraintsAsPenalty` computes the total
 constraint violation ``CV`` (one column) and then reshapes it to the shape of ``F``, which only
 works for a single objective: with two or more objectives ``np.reshape`` raises. The subclass here
-changes exactly that line: the penalty ``penalty * CV`` is broadcast and added to *every* objective.
-Everything else (the ``__F__``/``__G__``/``__H__`` back-ups, removing ``G`` and ``H``, no
+changes exactly that line: the penalty ``penalty * CV`` is broadcast and added to *every* objective
+(and it drops ``G``/``H`` with ``pop`` rather than ``del``, so evaluating without asking for ``H``
+works). Everything else (the ``__F__``/``__G__``/``__H__`` back-ups, removing ``G`` and ``H``, no
 constraints left on the wrapped problem) is pymoo's.
 """
 
@@ -34,6 +35,6 @@ class PenaltyOnAllObjectives(ConstraintsAsPenalty):
         CV = calc_cv(G=G, H=H)
         # the one change: (N,) -> (N, 1), broadcast over all n_obj columns
         out["F"] = F + self.penalty * np.reshape(CV, (len(F), 1))
-        del out["G"]
-        del out["H"]
+        out.pop("G", None)  # pymoo's `del` fails when H (or G) was not asked for
+        out.pop("H", None)
         return out

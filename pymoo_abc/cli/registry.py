@@ -22,11 +22,12 @@ from .errors import CliError
 # pymoo test problems
 # --------------------------------------------------------------------------------------------
 
-#: pymoo multi-objective test problems offered by name (all have an analytic Pareto front).
+#: pymoo multi-objective test problems offered by name: those whose Pareto front pymoo computes
+#: offline (others, e.g. TNK or DTLZ5-7, download theirs, which a benchmark must not depend on).
 PYMOO_PROBLEMS: tuple[str, ...] = (
     "zdt1", "zdt2", "zdt3", "zdt4", "zdt6",
-    "dtlz1", "dtlz2", "dtlz3", "dtlz4", "dtlz5", "dtlz6", "dtlz7",
-    "bnh", "tnk", "kursawe", "truss2d", "welded_beam",
+    "dtlz1", "dtlz2", "dtlz3", "dtlz4",
+    "bnh", "srn", "truss2d", "mw1", "mw3", "c1dtlz1",
 )  # fmt: skip
 
 #: Problems whose reference point is the fixed 1.1 per objective of the algorithm benchmark.
@@ -67,19 +68,18 @@ def load_arena_cli(name: str):
     if is_arena_file(name):
         if not os.path.isfile(name):
             raise CliError(f"arena file not found: {name}")
-    elif name not in list_arenas():
+    elif name not in list_arenas():  # noqa: SIM114
         raise CliError(
             f"unknown arena {name!r}; known arenas: {', '.join(list_arenas())} "
             "(or give the path of an arena .toml file)"
         )
     try:
         return load_arena(name)
-    except (ValueError, TypeError, KeyError, OSError) as exc:
+    except Exception as exc:  # noqa: BLE001 - ValueError, TOMLDecodeError, OSError, ...
         msg = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        if msg.startswith(str(name)):
+            raise CliError(f"bad arena file {msg}") from None
         raise CliError(f"cannot load arena {name}: {msg}") from None
-    except Exception as exc:  # tomllib.TOMLDecodeError and friends
-        msg = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-        raise CliError(f"malformed arena file {name}: {msg}") from None
 
 
 def default_waypoints(arena, shortest) -> int:
@@ -113,6 +113,9 @@ class ProblemSpec:
         Arena objectives (None: the arena's metadata, else ``("length", "smoothness")``).
     n_waypoints : int or None
         Interior waypoints per robot (None: :func:`default_waypoints`).
+    sampling_kind : {"detour", "reference", "random"}
+        Initial population of arena problems (see :meth:`sampling`); pymoo problems always
+        use the algorithm's own (random) sampling.
     """
 
     name: str
@@ -120,6 +123,7 @@ class ProblemSpec:
     source: str
     objectives: tuple[str, ...] | None = None
     n_waypoints: int | None = None
+    sampling_kind: str = "detour"
     _cache: dict = field(default_factory=dict, repr=False, compare=False)
 
     # -- construction ----------------------------------------------------------------------
@@ -155,14 +159,21 @@ class ProblemSpec:
     def sampling(self):
         """Initial sampling shared by every algorithm on this problem (None: the algorithm's own).
 
-        Arena problems start from :class:`problems.ReferencePathSampling` (exact shortest paths
-        and perturbations of them) for every algorithm alike; pymoo problems use random sampling.
+        Arena problems, for every algorithm alike: ``"detour"`` (default)
+        :class:`~pymoo_abc.cli.seeding.DetourSampling` — exact shortest paths, detours around
+        the robots' meetings and perturbations; ``"reference"``
+        :class:`problems.ReferencePathSampling`; ``"random"`` the algorithm's own uniform
+        sampling. pymoo problems use the algorithm's own sampling.
         """
-        if not self.is_arena:
+        if not self.is_arena or self.sampling_kind == "random":
             return None
-        from problems import ReferencePathSampling
+        if self.sampling_kind == "reference":
+            from problems import ReferencePathSampling
 
-        return ReferencePathSampling()
+            return ReferencePathSampling()
+        from .seeding import DetourSampling
+
+        return DetourSampling()
 
     # -- judging ---------------------------------------------------------------------------
     def pareto_front(self) -> np.ndarray | None:
@@ -187,8 +198,15 @@ def known_problems() -> list[str]:
     return known_arenas() + list(PYMOO_PROBLEMS)
 
 
+#: Initial populations offered for arena problems (see :meth:`ProblemSpec.sampling`).
+SAMPLINGS = ("detour", "reference", "random")
+
+
 def get_problem_spec(
-    name: str, objectives: tuple[str, ...] | None = None, n_waypoints: int | None = None
+    name: str,
+    objectives: tuple[str, ...] | None = None,
+    n_waypoints: int | None = None,
+    sampling: str = "detour",
 ) -> ProblemSpec:
     """Resolve a problem name (catalogue arena, arena file or pymoo test problem).
 
@@ -197,6 +215,8 @@ def get_problem_spec(
     CliError
         For an unknown name (listing the known ones) or a missing arena file.
     """
+    if sampling not in SAMPLINGS:
+        raise CliError(f"unknown sampling {sampling!r}; known: {', '.join(SAMPLINGS)}")
     low = name.lower()
     if low in PYMOO_PROBLEMS:
         return ProblemSpec(name=low, kind="pymoo", source=low)
@@ -204,9 +224,9 @@ def get_problem_spec(
         if not os.path.isfile(name):
             raise CliError(f"arena file not found: {name}")
         stem = os.path.splitext(os.path.basename(name))[0]
-        return ProblemSpec(stem, "arena", name, objectives, n_waypoints)
+        return ProblemSpec(stem, "arena", name, objectives, n_waypoints, sampling)
     if name in known_arenas():
-        return ProblemSpec(name, "arena", name, objectives, n_waypoints)
+        return ProblemSpec(name, "arena", name, objectives, n_waypoints, sampling)
     raise CliError(
         f"unknown problem {name!r}; known problems: {', '.join(known_problems())} "
         "(or the path of an arena .toml file)"
@@ -229,7 +249,8 @@ class AlgorithmSpec:
     description : str
         One line for ``--help`` and reports.
     factory : callable
-        ``factory(n_obj, sampling) -> pymoo Algorithm``; ``sampling`` None means its default.
+        ``factory(n_obj, sampling, **options) -> pymoo Algorithm``; ``sampling`` None means its
+        default; ``options`` are keyword arguments of the algorithm overriding its defaults.
     penalty : bool
         Run constrained problems through :class:`~pymoo_abc.cli.penalty.PenaltyOnAllObjectives`
         (the algorithm has no constraint handling) and judge its front on the original problem.
@@ -240,9 +261,9 @@ class AlgorithmSpec:
     factory: Callable
     penalty: bool = False
 
-    def build(self, n_obj: int, sampling=None):
+    def build(self, n_obj: int, sampling=None, **options):
         """A fresh algorithm instance for a problem with ``n_obj`` objectives."""
-        return self.factory(n_obj, sampling)
+        return self.factory(n_obj, sampling, **options)
 
 
 def _sampling_kw(sampling) -> dict:
@@ -250,7 +271,7 @@ def _sampling_kw(sampling) -> dict:
 
 
 def _amoabc(phi: str | None = None, weighted: bool = False) -> Callable:
-    def factory(n_obj: int, sampling):
+    def factory(n_obj: int, sampling, **options):
         from pymoo_abc import AMOABC
 
         kw = _sampling_kw(sampling)
@@ -258,15 +279,16 @@ def _amoabc(phi: str | None = None, weighted: bool = False) -> Callable:
             kw["phi"] = phi
         if weighted:
             kw["weights"] = np.full(n_obj, 1.0 / n_obj)
+        kw.update(options)
         return AMOABC(**kw)
 
     return factory
 
 
-def _nsga2(n_obj: int, sampling):
+def _nsga2(n_obj: int, sampling, **options):
     from pymoo.algorithms.moo.nsga2 import NSGA2
 
-    return NSGA2(pop_size=100, **_sampling_kw(sampling))
+    return NSGA2(**{"pop_size": 100, **_sampling_kw(sampling), **options})
 
 
 def moead_ref_dirs(n_obj: int) -> np.ndarray:
@@ -277,16 +299,16 @@ def moead_ref_dirs(n_obj: int) -> np.ndarray:
     return get_reference_directions("das-dennis", n_obj, n_partitions=partitions)
 
 
-def _moead(n_obj: int, sampling):
+def _moead(n_obj: int, sampling, **options):
     from pymoo.algorithms.moo.moead import MOEAD
 
-    return MOEAD(ref_dirs=moead_ref_dirs(n_obj), **_sampling_kw(sampling))
+    return MOEAD(**{"ref_dirs": moead_ref_dirs(n_obj), **_sampling_kw(sampling), **options})
 
 
-def _mopso_cd(n_obj: int, sampling):
+def _mopso_cd(n_obj: int, sampling, **options):
     from pymoo.algorithms.moo.mopso_cd import MOPSO_CD
 
-    return MOPSO_CD(archive_size=100, **_sampling_kw(sampling))
+    return MOPSO_CD(**{"archive_size": 100, **_sampling_kw(sampling), **options})
 
 
 _RULE_TEXT = {

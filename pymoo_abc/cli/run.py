@@ -38,6 +38,13 @@ class Task:
         Number of HV checkpoints for the convergence history (0: none).
     name : str or None
         Problem name in result files when ``problem`` is a file path.
+    sampling : str
+        Initial population of arena problems (:data:`~pymoo_abc.cli.registry.SAMPLINGS`).
+    n_gen : int or None
+        Terminate after ``n_gen`` pymoo generations instead of ``n_eval`` evaluations (for
+        AMOABC, generation 1 is the initial sampling and every further one a full cycle).
+    options : dict
+        Keyword arguments for the algorithm, overriding the registry's defaults.
     """
 
     problem: str
@@ -49,6 +56,9 @@ class Task:
     n_waypoints: int | None = None
     checkpoints: int = N_CHECKPOINTS
     name: str | None = None
+    sampling: str = "detour"
+    n_gen: int | None = None
+    options: dict = field(default_factory=dict)
 
     @property
     def label(self) -> str:
@@ -133,12 +143,14 @@ def build(task: Task):
     from .registry import get_algorithm_spec, get_problem_spec
 
     objectives = tuple(task.objectives) if task.objectives else None
-    pspec = get_problem_spec(task.problem, objectives=objectives, n_waypoints=task.n_waypoints)
+    pspec = get_problem_spec(
+        task.problem, objectives=objectives, n_waypoints=task.n_waypoints, sampling=task.sampling
+    )
     aspec = get_algorithm_spec(task.algorithm)
     problem = pspec.build()
     penalised = aspec.penalty and problem.has_constraints()
     seen = PenaltyOnAllObjectives(problem, penalty=PENALTY) if penalised else problem
-    algorithm = aspec.build(problem.n_obj, pspec.sampling())
+    algorithm = aspec.build(problem.n_obj, pspec.sampling(), **task.options)
     return problem, seen, algorithm, pspec, penalised
 
 
@@ -165,14 +177,10 @@ def run_task(task: Task) -> Outcome:
     if task.ref_point is not None and task.checkpoints > 0:
         cps = np.unique(np.linspace(task.n_eval / task.checkpoints, task.n_eval, task.checkpoints))
         callback = HVHistory(problem, task.ref_point, np.ceil(cps).astype(int), penalised)
+    termination = ("n_gen", task.n_gen) if task.n_gen else ("n_eval", task.n_eval)
+    extra = {} if callback is None else {"callback": callback}  # None would replace pymoo's
     res = minimize(
-        seen,
-        algorithm,
-        ("n_eval", task.n_eval),
-        seed=task.seed,
-        callback=callback,
-        verbose=False,
-        copy_algorithm=False,
+        seen, algorithm, termination, seed=task.seed, verbose=False, copy_algorithm=False, **extra
     )
     X, F = front_of(res, problem, penalised)
     seconds = time.perf_counter() - t0

@@ -22,6 +22,8 @@ from .fronts import evaluate_original, feasible_front
 DEFAULT_ALGORITHM = "amoabc"
 DEFAULT_N_EVAL = 3000
 DEFAULT_SEED = 1
+GIF_FRAMES = 40
+GIF_FPS = 8
 
 
 def robot_lengths(paths: np.ndarray) -> np.ndarray:
@@ -200,6 +202,7 @@ def solve(
             fig.savefig(ppath, dpi=110, bbox_inches="tight")
             plt.close(fig)
         if gpath is not None:
-            animate(problem.arena, list(paths[0]), gpath)
+            # GIF_FRAMES frames over the makespan whatever its length: a few seconds to write
+            animate(problem.arena, list(paths[0]), gpath, fps=GIF_FPS, n_frames=GIF_FRAMES)
             plt.close("all")
     return 0 if feasible else 1

@@ -100,7 +100,7 @@ def table(data: dict, problems: list[str], algorithms: list[str]) -> str:
             igd = d["igd_plus"]
             igd_med = float(np.nanmedian(igd)) if np.isfinite(igd).any() else float("nan")
             lines.append(
-                f"| {a} | {len(hv)} | {_fmt(med)} | {_fmt(q75 - q25)} | {test} | {_fmt(igd_med)} "
+                f"| {a} | {len(hv)} | {med:.6g} | {q75 - q25:.3g} | {test} | {_fmt(igd_med)} "
                 f"| {np.median(d['n_eval']):.0f} | {np.median(d['seconds']):.2f} |"
             )
         lines.append("")
@@ -191,7 +191,10 @@ def write_summary(
         f"of HV against {BASELINE} (or the first algorithm without it; `+`/`-`: "
         f"significantly higher/lower median at p < {ALPHA}, "
         "`=`: no significant difference). Fronts of MOEA/D on constrained problems are its "
-        "penalised runs re-evaluated on the original problem, feasible solutions only.",
+        "penalised runs re-evaluated on the original problem, feasible solutions only. "
+        "`n_eval` is the evaluations a run actually used: AMOABC trims its last batch to the "
+        "budget, pymoo's NSGA-II and MOEA/D finish their last generation (at most one "
+        "generation more).",
         "",
     ]
     for p in problems:

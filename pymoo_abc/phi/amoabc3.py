@@ -23,6 +23,7 @@ class AMOABC3Phi(PhiRule):
     """``phi_ij = 2 exp(-sum_i fitness_i) - 1`` for every bee and dimension (Eqs. 12-13)."""
 
     name = "amoabc3"
+    needs_fitness = True
 
     def __call__(self, algorithm: Any, shape: tuple[int, int]) -> np.ndarray:
         g = np.exp(-float(np.sum(algorithm.fitness)))

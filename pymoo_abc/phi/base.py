@@ -22,6 +22,8 @@ class PhiRule:
 
     #: short name used by ``AMOABC(phi=...)``
     name: str = "rule"
+    #: whether the rule reads ``algorithm.fitness`` (then it is refreshed before every batch)
+    needs_fitness: bool = False
 
     def setup(self, algorithm: Any) -> None:
         """Prepare the rule for a run of ``algorithm`` (default: nothing to do)."""
@@ -41,10 +43,12 @@ class CallablePhi(PhiRule):
     ----------
     func : callable
         Called with the running algorithm and the shape ``(n_moves, n_var)``; must return finite
-        values broadcastable to that shape.
+        values broadcastable to that shape. ``algorithm.fitness`` holds the sources' current
+        fitness (:mod:`pymoo_abc.fitness`), ``algorithm.n_iter`` the cycle.
     """
 
     name = "callable"
+    needs_fitness = True  # the function may read ``algorithm.fitness``
 
     def __init__(self, func: Callable[[Any, tuple[int, int]], Any]) -> None:
         self.func = func

@@ -205,6 +205,12 @@ def test_plot_front_three_objectives_pairwise_and_explicit_choice(arena):
                       ("smoothness", "makespan")]
     assert list(out.chosen) == [4, 0, 6]
     assert len(out.arena_axes) == 3
+    # 6 panels: the front pairs on a top row, the arenas below, all in one root figure
+    out.figure.canvas.draw()
+    tops = {a.get_window_extent().y0 for a in out.front_axes}
+    bottoms = {a.get_window_extent().y1 for a in out.arena_axes}
+    assert min(tops) > max(bottoms)
+    assert all(a.get_figure(root=True) is out.figure for a in out.front_axes + out.arena_axes)
     # the chosen points are highlighted at their objective values
     hi = [c.get_offsets()[0] for c in out.front_axes[1].collections[1:]]
     assert np.allclose(hi, F[[4, 0, 6]][:, [0, 2]])

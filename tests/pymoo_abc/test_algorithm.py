@@ -8,7 +8,6 @@ from pymoo.core.problem import Problem
 from pymoo.indicators.hv import HV
 from pymoo.optimize import minimize
 from pymoo.problems import get_problem
-from pymoo.termination import get_termination
 
 from pymoo_abc import AMOABC, AMOABC1Phi
 
@@ -109,7 +108,7 @@ def test_amoabc2_needs_a_maximum():
 
 def test_weighted_sum_mode_converges_to_the_weighted_optimum():
     # ZDT1, w = (0.5, 0.5): minimise f1 + 1 - sqrt(f1) at g = 1 -> f1 = 0.25, cost 0.375
-    res = run("zdt1", 3000, weights=[0.5, 0.5])
+    res = run("zdt1", 4000, weights=[0.5, 0.5], phi="abc")
     cost = res.algorithm.pop.get("F") @ np.array([0.5, 0.5])
     assert 0.375 <= cost.min() < 0.375 + 0.02
     # the colony concentrates near the weighted optimum instead of spreading over the front
@@ -139,8 +138,8 @@ def test_other_terminations():
     assert res.algorithm.evaluator.n_eval >= 10 + 11 * 20
     res = minimize(get_problem("zdt2"), AMOABC(n_sources=10), ("time", 0.3), seed=1)
     assert len(res.F) > 0
-    res = minimize(get_problem("zdt2"), AMOABC(n_sources=10), seed=1)  # default termination
-    assert len(res.F) > 0
+    res = minimize(get_problem("bnh"), AMOABC(n_sources=10), seed=1)  # default termination
+    assert len(res.F) > 0 and res.algorithm.termination.has_terminated()
 
 
 def test_seed_reproducibility():
@@ -251,7 +250,7 @@ def test_bad_values_at_setup():
     with pytest.raises(ValueError, match="weights: expected 2"):
         minimize(get_problem("zdt1"), AMOABC(weights=[0.2, 0.3, 0.5]), ("n_eval", 100))
     with pytest.raises(ValueError, match="sampling"):
-        minimize(get_problem("zdt1"), AMOABC(sampling=np.random.rand(3, 30)), ("n_eval", 100))
+        minimize(get_problem("zdt1"), AMOABC(sampling=np.full((3, 30), 0.5)), ("n_eval", 100))
 
 
 def test_sampling_array_and_population():

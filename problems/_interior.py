@@ -1,0 +1,237 @@
+"""Length of segments inside the open interior of a polygonal region (even-odd rule).
+
+See the module docstring of :mod:`problems.geometry` for the method: rings whose bounding box
+a segment misses are skipped; for the others, a dense pass classifies every vertex by the side
+of the segment's line, and the sorted crossing parameters give the length by an alternating
+sum.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._edges import PreparedEdges, prepare_edges
+
+__all__ = ["interior_length"]
+
+#: Relative tolerance: a vertex closer than ``RTOL * scale`` to a segment's line is on it
+#: (``scale`` = largest absolute coordinate of the input); results below it are 0.
+RTOL = 1e-10
+#: Element budget per dense block (keeps the temporaries small and memory bounded).
+BLOCK = 1 << 15
+#: Segments per chunk.
+SEGMENTS = 8192
+
+
+def _as_segments(p: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    p = np.asarray(p, dtype=float)
+    q = np.asarray(q, dtype=float)
+    if p.ndim != 2 or p.shape[1] != 2:
+        raise ValueError(f"p must have shape (n_segments, 2), got {p.shape}")
+    if q.shape != p.shape:
+        raise ValueError(f"q must have the shape of p {p.shape}, got {q.shape}")
+    if not (np.isfinite(p).all() and np.isfinite(q).all()):
+        raise ValueError("segment end points contain NaN or inf")
+    return p, q
+
+
+def interior_length(p: np.ndarray, q: np.ndarray, edges: np.ndarray | PreparedEdges) -> np.ndarray:
+    """Length of each segment inside the open interior (see :func:`problems.geometry`)."""
+    p, q = _as_segments(p, q)
+    pe = edges if isinstance(edges, PreparedEdges) else prepare_edges(edges)
+    n_seg = len(p)
+    out = np.zeros(n_seg)
+    if n_seg == 0 or pe.n_edges == 0:
+        return out
+    scale = max(pe.scale, float(np.abs(p).max()), float(np.abs(q).max()))
+    eps = RTOL * scale
+    # chunks of segments keep every temporary small (cache-resident, no fresh mmap pages)
+    step = max(1, min(SEGMENTS, BLOCK * 4 // max(len(pe.bbox), 1)))
+    for s0 in range(0, n_seg, step):
+        out[s0 : s0 + step] = _chunk_length(p[s0 : s0 + step], q[s0 : s0 + step], pe, eps)
+    return out
+
+
+def _chunk_length(p: np.ndarray, q: np.ndarray, pe: PreparedEdges, eps: float) -> np.ndarray:
+    n_seg = len(p)
+    seg = _Segments(p, q, eps)
+    sg, gg = _candidate_pairs(seg, pe, eps)
+    if len(sg) == 0:
+        return np.zeros(n_seg)
+    n_groups = len(pe.bbox)
+    if len(pe.row_group) == n_groups:  # one row per group
+        sp, rp = sg, gg
+    else:  # expand (segment, group) pairs to (segment, row) pairs
+        first = np.searchsorted(pe.row_group, np.arange(n_groups))
+        count = np.bincount(pe.row_group, minlength=n_groups).take(gg)
+        rp = np.repeat(first.take(gg) - np.cumsum(count) + count, count) + np.arange(count.sum())
+        sp = np.repeat(sg, count)
+    out = _pairs_length(sp, rp, seg, pe, n_seg)
+    out *= seg.length
+    out[out <= eps] = 0.0
+    return out
+
+
+def _candidate_pairs(seg: _Segments, pe: PreparedEdges, eps: float):
+    """(segment, group) pairs whose segment meets the group's bounding box (or open chains)."""
+    box = pe.bbox
+    hit = (
+        (seg.lo_x[:, None] <= box[None, :, 2])
+        & (seg.hi_x[:, None] >= box[None, :, 0])
+        & (seg.lo_y[:, None] <= box[None, :, 3])
+        & (seg.hi_y[:, None] >= box[None, :, 1])
+        & seg.live[:, None]
+    )
+    sg, gg = np.divmod(np.flatnonzero(hit), len(box))
+    keep = _segment_meets_box(seg, sg, box.take(gg, axis=0), eps) | ~pe.cullable.take(gg)
+    sg, gg = sg[keep], gg[keep]
+    if not pe.cullable.all():  # open chains are never culled
+        so, go = np.nonzero(seg.live[:, None] & ~pe.cullable[None, :])
+        sg, gg = np.unique(np.stack([np.concatenate([sg, so]), np.concatenate([gg, go])]), axis=1)
+    return sg, gg
+
+
+class _Segments:
+    """Per-segment quantities used by :func:`interior_length` (structure of arrays)."""
+
+    def __init__(self, p: np.ndarray, q: np.ndarray, eps: float) -> None:
+        self.px, self.py = p[:, 0].copy(), p[:, 1].copy()
+        self.dx, self.dy = q[:, 0] - p[:, 0], q[:, 1] - p[:, 1]
+        dd = self.dx * self.dx + self.dy * self.dy
+        self.length = np.sqrt(dd)
+        self.live = self.length > eps
+        with np.errstate(divide="ignore"):
+            self.inv_dd = np.where(self.live, 1.0 / dd, 0.0)
+        self.c0 = self.dx * self.py - self.dy * self.px
+        self.dconj = self.dx - 1j * self.dy
+        self.tol = eps * self.length
+        self.lo_x = np.minimum(p[:, 0], q[:, 0]) - eps
+        self.hi_x = np.maximum(p[:, 0], q[:, 0]) + eps
+        self.lo_y = np.minimum(p[:, 1], q[:, 1]) - eps
+        self.hi_y = np.maximum(p[:, 1], q[:, 1]) + eps
+
+    def params(self, s: np.ndarray, *points: tuple[np.ndarray, np.ndarray]) -> list[np.ndarray]:
+        """Parameters ``t`` of the projections of points ``(vx, vy)`` onto lines ``s``."""
+        px, py = self.px.take(s), self.py.take(s)
+        dx, dy, inv = self.dx.take(s), self.dy.take(s), self.inv_dd.take(s)
+        return [((vx - px) * dx + (vy - py) * dy) * inv for vx, vy in points]
+
+
+def _segment_meets_box(seg: _Segments, s: np.ndarray, box: np.ndarray, eps: float) -> np.ndarray:
+    """Whether segments ``s`` (t in [0, 1]) meet boxes grown by ``eps`` (slab test)."""
+    t_in = np.zeros(len(s))
+    t_out = np.ones(len(s))
+    for pa, da, k in ((seg.px, seg.dx, 0), (seg.py, seg.dy, 1)):
+        pk = pa.take(s)
+        dk = da.take(s)
+        # a zero direction component gives +-huge (or 0 on the slab edge): never NaN
+        inv = 1.0 / np.where(dk == 0, 1e-300, dk)
+        with np.errstate(over="ignore"):
+            t0 = (box[:, k] - eps - pk) * inv
+            t1 = (box[:, k + 2] + eps - pk) * inv
+        np.maximum(t_in, np.minimum(t0, t1), out=t_in)
+        np.minimum(t_out, np.maximum(t0, t1), out=t_out)
+    return t_in <= t_out
+
+
+def _pairs_length(
+    sp: np.ndarray, rp: np.ndarray, seg: _Segments, pe: PreparedEdges, n_seg: int
+) -> np.ndarray:
+    """Fraction of each segment inside the region, from its (segment, row) pairs."""
+    width = pe.vx.shape[1]
+    per = max(1, BLOCK // width)
+    found_s: list[np.ndarray] = []
+    found_t: list[np.ndarray] = []
+    found_l: list[np.ndarray | None] = []
+    found_r: list[np.ndarray | None] = []
+    overlap = np.zeros(n_seg)
+    any_on = False
+    m = min(per, len(sp))
+    buf_v = np.empty((m, width), dtype=complex)
+    buf_c = np.empty((m, width))
+    buf_l = np.empty((m, width), dtype=bool)
+    buf_r = np.empty((m, width), dtype=bool)
+    buf_on = np.empty((m, width), dtype=bool)
+    buf_x = np.empty((m, width - 1), dtype=bool)
+    pvx, pvy = pe.vx.ravel(), pe.vy.ravel()
+    for k0 in range(0, len(sp), per):
+        s = sp[k0 : k0 + per]
+        r = rp[k0 : k0 + per]
+        h = len(s)
+        # |d| * signed distance of each vertex to the segment's line: Im(conj(d) v) - c0
+        v = pe.vc.take(r, axis=0, out=buf_v[:h])
+        v *= seg.dconj.take(s)[:, None]
+        c = np.subtract(v.imag, seg.c0.take(s)[:, None], out=buf_c[:h])
+        tol = seg.tol.take(s)[:, None]
+        above_l = np.greater(c, tol, out=buf_l[:h])  # on-line vertices count as below
+        above_r = np.greater_equal(c, -tol, out=buf_r[:h])  # ... or as above
+        on = np.not_equal(above_r, above_l, out=buf_on[:h])
+        chunk_on = bool(on.any())
+        if chunk_on:
+            any_on = True
+            x_l = above_l[:, 1:] != above_l[:, :-1]
+            x_r = above_r[:, 1:] != above_r[:, :-1]
+            f = np.flatnonzero(x_l | x_r)
+            col = np.flatnonzero(on[:, 1:] & on[:, :-1])  # edges lying on the line
+            if len(col):
+                ic = col // (width - 1)
+                gv = r.take(ic) * width + (col - ic * (width - 1))  # vertex index in pe.vx
+                sc = s.take(ic)
+                ta, tb = seg.params(
+                    sc, (pvx.take(gv), pvy.take(gv)), (pvx.take(gv + 1), pvy.take(gv + 1))
+                )
+                ov = np.clip(np.maximum(ta, tb), 0, 1) - np.clip(np.minimum(ta, tb), 0, 1)
+                overlap += np.bincount(sc, weights=ov, minlength=n_seg)
+        else:
+            f = np.flatnonzero(np.not_equal(above_l[:, 1:], above_l[:, :-1], out=buf_x[:h]))
+        if len(f) == 0:
+            continue
+        i = f // (width - 1)
+        va = f + i  # flat index of the edge's first vertex in the (pairs, width) block
+        gv = r.take(i) * width + (f - i * (width - 1))  # ... and in pe.vx
+        si = s.take(i)
+        cf = c.ravel()
+        ca = cf.take(va)
+        cb = cf.take(va + 1)
+        ta, tb = seg.params(si, (pvx.take(gv), pvy.take(gv)), (pvx.take(gv + 1), pvy.take(gv + 1)))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (ca * tb - cb * ta) / (ca - cb)
+        if chunk_on:  # snap on-line vertices: use their own parameter
+            onf = on.ravel()
+            t = np.where(onf.take(va), ta, np.where(onf.take(va + 1), tb, t))
+            found_l.append(x_l.ravel().take(f))
+            found_r.append(x_r.ravel().take(f))
+        else:
+            found_l.append(None)
+            found_r.append(None)
+        found_s.append(si)
+        found_t.append(t)
+    if not found_s:
+        return np.zeros(n_seg)
+    s = np.concatenate(found_s)
+    c = np.clip(np.concatenate(found_t), 0.0, 1.0)
+    order = np.argsort(s + 1j * c)  # lexicographic: by segment, then parameter
+    s = s[order]
+    c = c[order]
+    if not any_on:  # both shifted lines see the same crossings and there is no overlap
+        return _alternating_sum(s, c, None, n_seg)
+    total = -overlap
+    for flags in (found_l, found_r):
+        f = np.concatenate(
+            [np.ones(len(t), bool) if x is None else x for x, t in zip(flags, found_t, strict=True)]
+        )[order]
+        total += _alternating_sum(s, c, f, n_seg)
+    return np.maximum(total, 0.0) * 0.5
+
+
+def _alternating_sum(
+    s: np.ndarray, c: np.ndarray, flag: np.ndarray | None, n_seg: int
+) -> np.ndarray:
+    """``-c1 + c2 - c3 + c4 ...`` per segment over sorted entries (those with ``flag``)."""
+    if flag is not None:
+        s = s[flag]
+        c = c[flag]
+    count = np.bincount(s, minlength=n_seg)
+    first = np.cumsum(count) - count
+    odd = (np.arange(len(s)) - first.take(s)) & 1
+    return np.maximum(np.bincount(s, weights=np.where(odd, c, -c), minlength=n_seg), 0.0)

@@ -1,0 +1,206 @@
+"""``pymoo-abc bench``: files, HV consistency, resumption, parallel and Dask execution."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+import pymoo_abc.cli.bench as bench_mod
+from pymoo_abc.cli.fronts import hypervolume
+from pymoo_abc.cli.store import RunsFile, read_front
+
+ARGS = ["--problems", "zdt1", "--algorithms", "amoabc", "nsga2", "--seeds", "2", "--n-eval", "300"]
+
+
+def _rows(out):
+    with open(out / "runs.csv", newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+@pytest.fixture
+def counting(monkeypatch):
+    """Count the runs actually executed (in-process, --workers 1)."""
+    calls = []
+    real = bench_mod.run_task
+
+    def fake(task):
+        calls.append(task.key)
+        return real(task)
+
+    monkeypatch.setattr(bench_mod, "run_task", fake)
+    return calls
+
+
+def test_bench_writes_every_file_and_hv_matches_fronts(run_cli, tmp_path, counting):
+    out = tmp_path / "b"
+    status, stdout, err = run_cli("bench", *ARGS, "--out", out, "--workers", "1")
+    assert status == 0, err
+    assert len(counting) == 4
+    rows = _rows(out)
+    assert {(r["problem"], r["algorithm"], r["seed"]) for r in rows} == {
+        ("zdt1", a, s) for a in ("amoabc", "nsga2") for s in ("1", "2")
+    }
+    assert list(rows[0]) == ["problem", "algorithm", "seed", "n_eval", "hv", "igd_plus", "seconds"]
+    ref = json.loads((out / "reference.json").read_text())
+    assert ref["zdt1"]["ref_point"] == [1.1, 1.1]
+    for r in rows:
+        assert int(r["n_eval"]) <= 300
+        names, F = read_front(out / "fronts" / f"zdt1__{r['algorithm']}__{r['seed']}.csv")
+        assert names == ["f1", "f2"] and len(F) > 0
+        assert float(r["hv"]) == pytest.approx(hypervolume(F, np.array([1.1, 1.1])), abs=1e-12)
+        assert float(r["igd_plus"]) > 0
+        hist = (out / "history" / f"zdt1__{r['algorithm']}__{r['seed']}.csv").read_text()
+        last = hist.strip().splitlines()[-1].split(",")
+        assert int(last[0]) == 300 and float(last[2]) == pytest.approx(float(r["hv"]))
+    summary = (out / "summary.md").read_text()
+    assert "| amoabc | 2 |" in summary and "| nsga2 | 2 |" in summary and "baseline" in summary
+    assert (out / "convergence.png").stat().st_size > 1000
+    assert "median HV" in stdout
+    assert "2/4 runs" in err or "4/4 runs" in err  # the progress bar
+
+
+def test_bench_resumes_without_rerunning_finished_runs(run_cli, tmp_path, counting):
+    out = tmp_path / "b"
+    assert run_cli("bench", *ARGS, "--out", out, "--workers", "1")[0] == 0
+    before = {(r["algorithm"], r["seed"]): r["hv"] for r in _rows(out)}
+    # lose one front, one row, and tear the last line (as a crash mid-write would)
+    (out / "fronts" / "zdt1__nsga2__2.csv").unlink()
+    rows = [r for r in _rows(out) if (r["algorithm"], r["seed"]) != ("amoabc", "1")]
+    RunsFile(out / "runs.csv").rewrite(rows)
+    with open(out / "runs.csv", "a") as fh:
+        fh.write("zdt1,amoabc,1,300,0.5")  # torn, no newline
+    counting.clear()
+    status, _, err = run_cli("bench", *ARGS, "--out", out, "--workers", "1")
+    assert status == 0, err
+    assert sorted(counting) == ["zdt1__amoabc__1", "zdt1__nsga2__2"]
+    after = _rows(out)
+    assert len(after) == 4
+    # same seeds, same results: resumption changes nothing
+    assert {(r["algorithm"], r["seed"]): r["hv"] for r in after} == before
+    counting.clear()
+    assert run_cli("bench", *ARGS, "--out", out, "--workers", "1")[0] == 0
+    assert counting == []
+
+
+def test_bench_interrupted_keeps_finished_runs(run_cli, tmp_path, monkeypatch):
+    out = tmp_path / "b"
+    real = bench_mod.run_task
+    done = []
+
+    def interrupting(task):
+        if len(done) == 2:
+            raise KeyboardInterrupt
+        done.append(task.key)
+        return real(task)
+
+    monkeypatch.setattr(bench_mod, "run_task", interrupting)
+    status, _, err = run_cli("bench", *ARGS, "--out", out, "--workers", "1")
+    assert status == 130 and "resume" in err
+    assert len(_rows(out)) == 2
+    monkeypatch.setattr(bench_mod, "run_task", real)
+    assert run_cli("bench", *ARGS, "--out", out, "--workers", "1")[0] == 0
+    assert len(_rows(out)) == 4
+
+
+def test_bench_failed_run_is_reported_and_others_kept(run_cli, tmp_path, monkeypatch):
+    out = tmp_path / "b"
+    real = bench_mod.run_task
+
+    def failing(task):
+        if task.algorithm == "nsga2" and task.seed == 1:
+            raise RuntimeError("boom")
+        return real(task)
+
+    monkeypatch.setattr(bench_mod, "run_task", failing)
+    status, _, err = run_cli("bench", *ARGS, "--out", out, "--workers", "1")
+    assert status == 1
+    assert "zdt1__nsga2__1 failed: RuntimeError: boom" in err
+    assert len(_rows(out)) == 3
+
+
+def test_bench_process_pool_equals_in_process(run_cli, tmp_path):
+    a, b = tmp_path / "a", tmp_path / "b"
+    args = ["--problems", "zdt1", "--algorithms", "nsga2", "--seeds", "2", "--n-eval", "200"]
+    assert run_cli("bench", *args, "--out", a, "--workers", "1")[0] == 0
+    assert run_cli("bench", *args, "--out", b, "--workers", "2")[0] == 0
+    hv = {d: sorted((r["seed"], r["hv"]) for r in _rows(d)) for d in (a, b)}
+    assert hv[a] == hv[b]
+
+
+def test_bench_on_an_in_process_dask_cluster(run_cli, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    out = tmp_path / "d"
+    args = ["--problems", "zdt1", "--algorithms", "nsga2", "--seeds", "2", "--n-eval", "200"]
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None
+    ) as cluster:
+        address = cluster.scheduler_address
+        status, _, err = run_cli("bench", *args, "--out", out, "--scheduler", address)
+    assert status == 0, err
+    assert "Dask" in err
+    local = tmp_path / "l"
+    assert run_cli("bench", *args, "--out", local, "--workers", "1")[0] == 0
+    assert sorted((r["seed"], r["hv"]) for r in _rows(out)) == sorted(
+        (r["seed"], r["hv"]) for r in _rows(local)
+    )
+
+
+def test_bench_moead_on_a_constrained_problem_is_judged_on_the_original(tmp_path):
+    out = tmp_path / "c"
+    assert bench_mod.bench(["bnh"], ["moead"], 1, 400, out, workers=1, progress=False) == 0
+    _, F = read_front(out / "fronts" / "bnh__moead__1.csv")
+    assert len(F) > 0
+
+
+def test_penalised_front_is_feasible_on_the_original_problem():
+    from pymoo.core.individual import calc_cv
+    from pymoo.problems import get_problem
+
+    from pymoo_abc.cli.run import Task, run_task
+
+    outcome = run_task(Task("bnh", "moead", 1, 500, [150.0, 60.0]))
+    X, F = np.array(outcome.X), np.array(outcome.F)
+    assert len(X) > 0
+    res = get_problem("bnh").evaluate(X, return_as_dictionary=True)
+    assert np.all(calc_cv(G=res["G"]) <= 0)
+    np.testing.assert_allclose(res["F"], F)  # the unpenalised objectives
+
+
+def test_bench_refuses_a_different_budget_in_the_same_dir(run_cli, tmp_path):
+    out = tmp_path / "b"
+    args = ["--problems", "zdt1", "--algorithms", "nsga2", "--seeds", "1"]
+    assert run_cli("bench", *args, "--n-eval", "100", "--out", out, "--workers", "1")[0] == 0
+    status, _, err = run_cli("bench", *args, "--n-eval", "200", "--out", out, "--workers", "1")
+    assert status == 2
+    assert "--n-eval 100" in err and "Traceback" not in err
+
+
+def test_bench_on_an_arena_with_moead_and_amoabc(run_cli, tmp_path):
+    from pymoo_abc.cli.registry import get_problem_spec
+
+    out = tmp_path / "a"
+    args = ["-p", "case1", "-a", "amoabc", "moead", "--seeds", "1", "--n-eval", "300"]
+    status, _, err = run_cli("bench", *args, "--out", out, "--workers", "1")
+    assert status == 0, err
+    ref = json.loads((out / "reference.json").read_text())["case1"]
+    assert ref["objectives"] == ["length", "separation"] and "shortest" in ref["rule"]
+    spec = get_problem_spec("case1")
+    assert ref["ref_point"][0] == pytest.approx(1.5 * spec.build().reference_lengths().sum())
+    for r in _rows(out):
+        names, F = read_front(out / "fronts" / f"case1__{r['algorithm']}__1.csv")
+        assert names == ["length", "separation"] and len(F) > 0
+        assert float(r["hv"]) == pytest.approx(hypervolume(F, np.array(ref["ref_point"])))
+        assert r["igd_plus"] == "nan"  # no analytic front for arenas
+
+
+def test_python_dash_m_runs_the_command():
+    import subprocess
+    import sys
+
+    done = subprocess.run(
+        [sys.executable, "-m", "pymoo_abc", "list"], capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0 and "amoabc" in done.stdout

@@ -1,0 +1,146 @@
+"""Registry, penalty, reference points, fronts, store and summary on their own."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from pymoo.constraints.as_penalty import ConstraintsAsPenalty
+from pymoo.problems import get_problem
+
+from pymoo_abc.cli.errors import CliError
+from pymoo_abc.cli.fronts import feasible_front, hypervolume, igd_plus
+from pymoo_abc.cli.penalty import PenaltyOnAllObjectives
+from pymoo_abc.cli.reference import reference_paths, resample_keep_corners
+from pymoo_abc.cli.registry import (
+    ALGORITHMS,
+    default_waypoints,
+    get_algorithm_spec,
+    get_problem_spec,
+    moead_ref_dirs,
+)
+from pymoo_abc.cli.store import RunsFile, read_front, write_front
+from pymoo_abc.cli.summary import rank_sum, table
+
+
+def test_penalty_adds_cv_to_every_objective_where_pymoo_raises():
+    bnh = get_problem("bnh")
+    X = np.random.default_rng(0).uniform(bnh.xl, bnh.xu, (50, 2))
+    with pytest.raises(ValueError):
+        ConstraintsAsPenalty(bnh, penalty=10.0).evaluate(X)
+    wrapped = PenaltyOnAllObjectives(bnh, penalty=10.0)
+    assert wrapped.n_ieq_constr == 0 and not wrapped.has_constraints()
+    out = bnh.evaluate(X, return_as_dictionary=True)
+    cv = np.maximum(out["G"], 0).sum(axis=1)
+    assert (cv > 0).any() and (cv == 0).any()
+    F = wrapped.evaluate(X)
+    np.testing.assert_allclose(F, out["F"] + 10.0 * cv[:, None])
+
+
+def test_algorithm_registry_builds_every_algorithm():
+    for name, spec in ALGORITHMS.items():
+        algo = spec.build(2)
+        assert algo is not None, name
+    ws = get_algorithm_spec("amoabc2-ws").build(3)
+    np.testing.assert_allclose(ws.weights, [1 / 3] * 3)
+    assert get_algorithm_spec("moead").penalty and not get_algorithm_spec("nsga2").penalty
+    assert len(moead_ref_dirs(2)) == 100 and len(moead_ref_dirs(3)) == 91
+    with pytest.raises(CliError, match="known algorithms: amoabc"):
+        get_algorithm_spec("xyz")
+
+
+def test_problem_registry():
+    assert get_problem_spec("ZDT1").name == "zdt1"
+    spec = get_problem_spec("case3")
+    assert spec.is_arena and spec.build().objectives == ("length", "smoothness", "makespan")
+    with pytest.raises(CliError, match="known problems: .*case1.*zdt1"):
+        get_problem_spec("nope")
+
+
+def test_default_waypoints_hold_every_shortest_path_corner():
+    from problems import load_arena, shortest_path
+
+    for name in ("case1", "case2_four", "case3"):
+        arena = load_arena(name)
+        w = default_waypoints(arena, shortest_path)
+        corners = max(len(shortest_path(arena, i)[1]) - 2 for i in range(arena.n_robots))
+        assert w == max(6, corners + 2)
+
+
+def test_resample_keep_corners():
+    path = np.array([[0.0, 0.0], [3.0, 0.0], [3.0, 1.0]])
+    out = resample_keep_corners(path, 7)
+    assert len(out) == 7
+    assert any(np.allclose(p, [3.0, 0.0]) for p in out)  # the corner is kept
+    seg = np.diff(out, axis=0)
+    assert np.hypot(seg[:, 0], seg[:, 1]).sum() == pytest.approx(4.0)
+    np.testing.assert_allclose(out[[0, -1]], path[[0, -1]])
+    assert len(resample_keep_corners(path, 2)) == 2  # fewer points: corners cut
+
+
+def test_reference_points():
+    point, rule = get_problem_spec("zdt3").reference_point()
+    np.testing.assert_allclose(point, [1.1, 1.1])
+    assert "1.1" in rule
+    point, _ = get_problem_spec("bnh").reference_point()
+    pf = get_problem("bnh").pareto_front()
+    np.testing.assert_allclose(point, pf.max(0) + 0.1 * (pf.max(0) - pf.min(0)))
+    spec = get_problem_spec("case3")
+    problem = spec.build()
+    point, rule = spec.reference_point()
+    # length: 1.5 x the sum of exact shortest lengths; makespan: 1.5 x the longest one
+    L = problem.reference_lengths()
+    assert point[0] == pytest.approx(1.5 * L.sum())
+    assert point[2] == pytest.approx(1.5 * L.max())
+    paths = reference_paths(problem)
+    np.testing.assert_allclose(paths[:, 0], problem.arena.starts)
+    out = problem.evaluate(problem.encode(paths[None]), return_as_dictionary=True)
+    assert np.all(out["G"][0, :-1] <= 0)  # the reference paths avoid the obstacles
+    assert point == pytest.approx(spec.reference_point()[0])  # deterministic
+
+
+def test_feasible_front_filters_infeasible_dominated_and_duplicates():
+    F = np.array([[1.0, 2.0], [2.0, 1.0], [1.0, 2.0], [2.0, 2.0], [0.5, 0.5], [3.0, 0.1]])
+    CV = np.array([0.0, 0.0, 0.0, 0.0, 1.0, 0.0])
+    idx = feasible_front(F, CV)
+    assert sorted(map(tuple, F[idx])) == [(1.0, 2.0), (2.0, 1.0), (3.0, 0.1)]
+    assert len(feasible_front(F, np.ones(6))) == 0
+
+
+def test_indicators():
+    assert hypervolume(np.empty((0, 2)), np.array([1.0, 1.0])) == 0.0
+    assert hypervolume(np.array([[2.0, 2.0]]), np.array([1.0, 1.0])) == 0.0
+    assert hypervolume(np.array([[0.5, 0.5]]), np.array([1.0, 1.0])) == pytest.approx(0.25)
+    assert np.isnan(igd_plus(np.array([[0.5, 0.5]]), None))
+    assert igd_plus(np.array([[0.0, 0.0]]), np.array([[0.0, 0.0]])) == 0.0
+
+
+def test_store_round_trips_exact_floats(tmp_path):
+    F = np.random.default_rng(1).random((5, 3))
+    write_front(tmp_path / "f.csv", ["a", "b", "c"], F)
+    names, G = read_front(tmp_path / "f.csv")
+    assert names == ["a", "b", "c"] and np.array_equal(F, G)
+    runs = RunsFile(tmp_path / "runs.csv")
+    row = {"problem": "p", "algorithm": "a", "seed": 1, "n_eval": 10, "hv": 0.1,
+           "igd_plus": float("nan"), "seconds": 1.0}  # fmt: skip
+    runs.append(row)
+    runs.append({**row, "seed": 2})
+    assert [r["seed"] for r in runs.rows()] == ["1", "2"]
+
+
+def test_rank_sum_and_summary_signs():
+    rng = np.random.default_rng(0)
+    hi, lo = rng.normal(1.0, 0.01, 11), rng.normal(0.5, 0.01, 11)
+    assert rank_sum(hi, lo) < 1e-3
+    assert rank_sum(hi, hi) == 1.0
+    assert np.isnan(rank_sum(hi[:1], lo))
+    zeros = np.zeros(11)
+    data = {"p": {
+        "amoabc": {"hv": hi, "igd_plus": zeros * np.nan, "seconds": zeros, "n_eval": zeros},
+        "nsga2": {"hv": lo, "igd_plus": zeros * np.nan, "seconds": zeros, "n_eval": zeros},
+        "moead": {"hv": hi + 1, "igd_plus": zeros * np.nan, "seconds": zeros, "n_eval": zeros},
+    }}  # fmt: skip
+    text = table(data, ["p"], ["amoabc", "nsga2", "moead"])
+    lines = {ln.split("|")[1].strip(): ln for ln in text.splitlines() if ln.startswith("| ")}
+    assert "baseline" in lines["amoabc"]
+    assert "| - (" in lines["nsga2"] and "| + (" in lines["moead"]
+    assert f"{np.median(hi):.6g}" in lines["amoabc"]

@@ -1,0 +1,250 @@
+"""Tests for problems/geometry.py: interior_length against shapely, min_sync_distance against
+dense time sampling."""
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from shapely.geometry import LineString, Polygon, box
+
+import problems._edges as edges_mod
+from problems.geometry import interior_length, min_sync_distance, prepare_edges
+
+
+def edges_of(geom) -> np.ndarray:
+    parts = getattr(geom, "geoms", [geom])
+    out = []
+    for poly in parts:
+        for ring in (poly.exterior, *poly.interiors):
+            c = np.asarray(ring.coords)
+            out.append(np.stack([c[:-1], c[1:]], axis=1))
+    return np.concatenate(out)
+
+
+def shapely_interior(p, q, geom) -> np.ndarray:
+    """Length of each segment inside the open interior, by shapely."""
+    lines = shapely.linestrings(np.stack([p, q], axis=1))
+    inside = shapely.length(shapely.intersection(lines, geom))
+    on_boundary = shapely.length(shapely.intersection(lines, geom.boundary))
+    return inside - on_boundary
+
+
+SQUARE_WITH_HOLE = Polygon([(0, 0), (4, 0), (4, 4), (0, 4)], [[(1, 1), (1, 3), (3, 3), (3, 1)]])
+
+
+@pytest.mark.parametrize(
+    ("p", "q", "expected"),
+    [
+        ((-1, 2), (5, 2), 2.0),  # crosses the ring on both sides of the hole
+        ((-1, 0), (5, 0), 0.0),  # runs along the bottom edge
+        ((0, -1), (0, 5), 0.0),  # runs along the left edge
+        ((1, 0), (1, 4), 2.0),  # along the hole's edge between the ring parts
+        ((-1, 0.5), (5, 0.5), 4.0),  # inside the lower band
+        ((-1, -1), (5, 5), 2 * np.sqrt(2)),  # diagonal through four vertices
+        ((-1, 5), (5, -1), 2 * np.sqrt(2)),
+        ((-1, 1), (1, -1), 0.0),  # touches the corner (0, 0) only
+        ((2, 2), (2.5, 2.5), 0.0),  # inside the hole
+        ((0.5, 0.5), (3.5, 0.5), 3.0),  # fully inside
+        ((2, -1), (2, -1), 0.0),  # zero length
+        ((1, 1), (3, 3), 0.0),  # hole diagonal, from vertex to vertex
+    ],
+)
+def test_hand_cases(p, q, expected):
+    e = edges_of(SQUARE_WITH_HOLE)
+    got = interior_length(np.array([p], float), np.array([q], float), e)
+    assert got[0] == pytest.approx(expected, abs=1e-12)
+    ref = shapely_interior(np.array([p], float), np.array([q], float), SQUARE_WITH_HOLE)
+    assert got[0] == pytest.approx(ref[0], abs=1e-12)
+
+
+def test_touching_gives_exact_zero():
+    e = edges_of(SQUARE_WITH_HOLE)
+    p = np.array([[-1.0, 0.0], [-1.0, 1.0], [0.0, 0.0], [4.0, 0.0], [1.0, 3.0]])
+    q = np.array([[5.0, 0.0], [1.0, -1.0], [4.0, 0.0], [4.0, 4.0], [3.0, 3.0]])
+    assert np.all(interior_length(p, q, e) == 0.0)
+
+
+def test_edge_order_orientation_and_row_splitting_do_not_matter(monkeypatch):
+    rng = np.random.default_rng(3)
+    e = edges_of(SQUARE_WITH_HOLE.union(box(5, 5, 7, 6)))
+    p = rng.uniform(-1, 8, (300, 2))
+    q = rng.uniform(-1, 8, (300, 2))
+    base = interior_length(p, q, e)
+    shuffled = e[rng.permutation(len(e))]
+    reversed_ = e[::-1, ::-1]
+    np.testing.assert_allclose(interior_length(p, q, shuffled), base, atol=1e-12)
+    np.testing.assert_allclose(interior_length(p, q, reversed_), base, atol=1e-12)
+    monkeypatch.setattr(edges_mod, "ROW", 3)
+    split = prepare_edges(e)
+    assert len(split.vx) > len(split.bbox)  # rings really are cut into several rows
+    np.testing.assert_allclose(interior_length(p, q, split), base, atol=1e-12)
+
+
+def test_bad_input():
+    e = edges_of(SQUARE_WITH_HOLE)
+    with pytest.raises(ValueError, match="p must have shape"):
+        interior_length(np.zeros(3), np.zeros(3), e)
+    with pytest.raises(ValueError, match="q must have the shape"):
+        interior_length(np.zeros((2, 2)), np.zeros((3, 2)), e)
+    with pytest.raises(ValueError, match="edges must have shape"):
+        interior_length(np.zeros((2, 2)), np.ones((2, 2)), np.zeros((3, 2)))
+    with pytest.raises(ValueError, match="NaN"):
+        interior_length(np.full((1, 2), np.nan), np.ones((1, 2)), e)
+    assert interior_length(np.zeros((0, 2)), np.zeros((0, 2)), e).shape == (0,)
+    assert np.all(interior_length(np.zeros((2, 2)), np.ones((2, 2)), np.zeros((0, 2, 2))) == 0)
+
+
+# --- property-based: random polygons on an integer grid (degenerate contacts are common) ---
+
+
+@st.composite
+def grid_polygons(draw):
+    """A valid polygon (possibly with holes or several parts) with integer vertices."""
+    geoms = []
+    for _ in range(draw(st.integers(1, 3))):
+        n = draw(st.integers(3, 8))
+        cx, cy = draw(st.integers(3, 17)), draw(st.integers(3, 17))
+        angles = np.sort(draw(st.lists(st.floats(0, 2 * np.pi), min_size=n, max_size=n)))
+        radii = np.array(draw(st.lists(st.integers(1, 6), min_size=n, max_size=n)), float)
+        pts = np.round(np.column_stack([cx + radii * np.cos(angles), cy + radii * np.sin(angles)]))
+        poly = shapely.make_valid(Polygon(pts))
+        if draw(st.booleans()):  # cut a hole or a notch
+            hx, hy = draw(st.integers(2, 18)), draw(st.integers(2, 18))
+            poly = poly.difference(box(hx, hy, hx + draw(st.integers(1, 3)), hy + 1))
+        geoms.append(poly)
+    # snapped to the integer grid: every vertex integral, so contacts are exact in floats
+    geom = shapely.set_precision(shapely.union_all(geoms), 1.0)
+    polys = [g for g in getattr(geom, "geoms", [geom]) if isinstance(g, Polygon) and g.area > 0]
+    if not polys:
+        return box(5, 5, 9, 8)
+    return shapely.MultiPolygon(polys)
+
+
+@st.composite
+def segments_for(draw, geom):
+    """Integer segments, segments along edges (extended) and through vertices, float ones."""
+    e = edges_of(geom)
+    ps, qs = [], []
+    for _ in range(draw(st.integers(1, 12))):
+        kind = draw(st.sampled_from(["grid", "edge", "vertex", "float"]))
+        if kind == "grid":
+            p = draw(st.tuples(st.integers(-1, 21), st.integers(-1, 21)))
+            q = draw(st.tuples(st.integers(-1, 21), st.integers(-1, 21)))
+        elif kind == "edge":
+            a, b = e[draw(st.integers(0, len(e) - 1))]
+            k, m = draw(st.integers(-1, 2)), draw(st.integers(-1, 2))
+            p, q = a - k * (b - a), b + m * (b - a)
+        elif kind == "vertex":
+            v = e[draw(st.integers(0, len(e) - 1)), 0]
+            w = np.array(draw(st.tuples(st.integers(-4, 4), st.integers(-4, 4))), float)
+            p, q = v + w, v - draw(st.integers(0, 2)) * w
+        else:
+            p = draw(st.tuples(st.floats(-1, 21), st.floats(-1, 21)))
+            q = draw(st.tuples(st.floats(-1, 21), st.floats(-1, 21)))
+        ps.append(p)
+        qs.append(q)
+    return np.array(ps, float), np.array(qs, float)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(data=st.data())
+def test_interior_length_matches_shapely(data):
+    geom = data.draw(grid_polygons())
+    p, q = data.draw(segments_for(geom))
+    got = interior_length(p, q, edges_of(geom))
+    ref = shapely_interior(p, q, geom)
+    np.testing.assert_allclose(got, ref, atol=1e-9, rtol=1e-9)
+    assert np.all(got >= 0)
+
+
+def test_many_random_segments_case_like():
+    rng = np.random.default_rng(0)
+    geom = shapely.union_all(
+        [Polygon(rng.uniform(0, 10, (3, 2))).buffer(0.3, quad_segs=4) for _ in range(6)]
+    )
+    p = rng.uniform(-1, 11, (2000, 2))
+    q = rng.uniform(-1, 11, (2000, 2))
+    np.testing.assert_allclose(
+        interior_length(p, q, edges_of(geom)), shapely_interior(p, q, geom), atol=1e-9
+    )
+
+
+# --- min_sync_distance ------------------------------------------------------------------------
+
+
+def dense_min_distance(paths, n_samples=4001):
+    """Minimum over uniformly sampled times (the only approximation: sampling)."""
+    paths = np.asarray(paths, float)
+    n, r, _, _ = paths.shape
+    seg = np.linalg.norm(np.diff(paths, axis=2), axis=-1)
+    times = np.concatenate([np.zeros((n, r, 1)), np.cumsum(seg, axis=2)], axis=2)
+    out = np.full(n, np.inf)
+    steps = np.zeros(n)
+    for i in range(n):
+        ts = np.linspace(0, times[i, :, -1].max(), n_samples)
+        steps[i] = ts[1] - ts[0]
+        pos = np.stack(
+            [
+                np.column_stack(
+                    [
+                        np.interp(ts, times[i, k], paths[i, k, :, 0]),
+                        np.interp(ts, times[i, k], paths[i, k, :, 1]),
+                    ]
+                )
+                for k in range(r)
+            ]
+        )
+        for a in range(r):
+            for b in range(a + 1, r):
+                out[i] = min(out[i], np.linalg.norm(pos[a] - pos[b], axis=1).min())
+    return out, steps
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    pts=st.lists(
+        st.tuples(st.integers(0, 6), st.integers(0, 6)), min_size=2 * 2 * 1, max_size=3 * 3 * 5
+    ),
+    r=st.integers(2, 3),
+)
+def test_min_sync_distance_against_dense_sampling(pts, r):
+    k = len(pts) // r
+    if k < 1:
+        return
+    paths = np.array(pts[: r * k], float).reshape(1, r, k, 2) * 0.5
+    exact = min_sync_distance(paths)
+    dense, step = dense_min_distance(paths)
+    assert np.all(exact <= dense + 1e-9)  # never above any sampled distance
+    assert np.all(dense - exact <= step + 1e-9)  # relative speed <= 2: sampling error <= step
+
+
+def test_min_sync_distance_hand_cases():
+    head_on = [[[0, 0], [10, 0]], [[10, 0], [0, 0]]]
+    parallel = [[[0, 0], [10, 0]], [[0, 3], [10, 3]]]
+    # robot 1 arrives at (2, 0) at t = 2 and waits; robot 0 passes there at t = 4
+    through_target = [[[0, 2], [0, 0], [4, 0]], [[0, -2], [2, -2], [2, 0]]]
+    paths = np.array([head_on, parallel], float)
+    np.testing.assert_allclose(min_sync_distance(paths), [0.0, 3.0], atol=1e-12)
+    assert min_sync_distance(np.array([through_target], float))[0] == pytest.approx(0.0, abs=1e-12)
+    # zero-length segments and a robot that never moves
+    still = [[[1, 1], [1, 1], [1, 1]], [[4, 1], [4, 1], [0, 1]]]
+    assert min_sync_distance(np.array([still], float))[0] == pytest.approx(0.0, abs=1e-12)
+    assert np.isinf(min_sync_distance(np.zeros((3, 1, 4, 2)))).all()
+
+
+def test_min_sync_distance_bad_input():
+    with pytest.raises(ValueError, match="paths must have shape"):
+        min_sync_distance(np.zeros((2, 3, 2)))
+    with pytest.raises(ValueError, match="NaN"):
+        min_sync_distance(np.full((1, 2, 2, 2), np.nan))
+
+
+def test_min_sync_distance_vectorised_matches_one_by_one():
+    rng = np.random.default_rng(1)
+    paths = rng.uniform(0, 5, (7, 4, 5, 2))
+    together = min_sync_distance(paths)
+    alone = np.array([min_sync_distance(paths[i : i + 1])[0] for i in range(7)])
+    np.testing.assert_allclose(together, alone)
+    line = LineString(paths[0, 0])  # sanity: the kernel is not a path-to-path distance
+    assert together[0] >= line.distance(LineString(paths[0, 1])) - 1e-12

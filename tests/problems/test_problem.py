@@ -1,0 +1,164 @@
+"""Tests for problems/problem.py: MultiRobotPathProblem."""
+
+import numpy as np
+import pytest
+from pymoo.algorithms.moo.nsga2 import NSGA2
+from pymoo.optimize import minimize
+
+from problems import Arena, MultiRobotPathProblem, ReferencePathSampling, load_arena, shortest_path
+
+# a 2 x 2 square obstacle in the middle of a 10 x 10 map, point robots
+SQUARE = [(4, 4), (6, 4), (6, 6), (4, 6)]
+
+
+def square_arena(**kw):
+    kw.setdefault("robots", [((1, 5), (9, 5)), ((5, 1), (5, 9))])
+    return Arena(bounds=(0, 0, 10, 10), obstacles=[SQUARE], **kw)
+
+
+def evaluate(problem, paths):
+    out = problem.evaluate(problem.encode(paths), return_values_of=["F", "G"])
+    return out[0], out[1]
+
+
+def test_sizes_bounds_and_attributes():
+    problem = MultiRobotPathProblem(square_arena(), n_waypoints=3, objectives=["length"])
+    assert problem.n_var == 2 * 3 * 2
+    assert problem.n_obj == 1
+    assert problem.n_ieq_constr == 3
+    assert problem.objectives == ("length",)
+    assert problem.n_waypoints == 3
+    np.testing.assert_array_equal(problem.xl, [0, 0] * 6)
+    np.testing.assert_array_equal(problem.xu, [10, 10] * 6)
+
+
+def test_decode_encode_round_trip():
+    problem = MultiRobotPathProblem(load_arena("case3"), n_waypoints=4)
+    rng = np.random.default_rng(0)
+    X = rng.uniform(problem.xl, problem.xu, (7, problem.n_var))
+    paths = problem.decode(X)
+    assert paths.shape == (7, 5, 6, 2)
+    np.testing.assert_array_equal(paths[:, :, 0], np.broadcast_to(problem.arena.starts, (7, 5, 2)))
+    np.testing.assert_array_equal(
+        paths[:, :, -1], np.broadcast_to(problem.arena.targets, (7, 5, 2))
+    )
+    np.testing.assert_array_equal(problem.encode(paths), X)
+    one = problem.decode(X[0])
+    assert one.shape == (1, 5, 6, 2)  # always 4-D
+    np.testing.assert_array_equal(problem.encode(one[0]), X[:1])  # 3-D input accepted
+
+
+def test_encode_and_decode_validation():
+    problem = MultiRobotPathProblem(square_arena(), n_waypoints=2)
+    paths = problem.decode(np.full(problem.n_var, 3.0))
+    with pytest.raises(ValueError, match="paths must have shape"):
+        problem.encode(paths[:, :, 1:])
+    bad = paths.copy()
+    bad[0, 1, 0] = (0, 0)
+    with pytest.raises(ValueError, match="robot 1: polyline does not begin at its start"):
+        problem.encode(bad)
+    bad = paths.copy()
+    bad[0, 0, -1] = (0, 0)
+    with pytest.raises(ValueError, match="robot 0: polyline does not end at its target"):
+        problem.encode(bad)
+    with pytest.raises(ValueError, match="X must have shape"):
+        problem.decode(np.zeros((2, 3)))
+
+
+def test_constructor_validation():
+    arena = square_arena()
+    with pytest.raises(ValueError, match=r"unknown objective\(s\) \['speed', 'fun'\]"):
+        MultiRobotPathProblem(arena, objectives=("length", "speed", "fun"))
+    with pytest.raises(ValueError, match="n_waypoints must be >= 1"):
+        MultiRobotPathProblem(arena, n_waypoints=0)
+    with pytest.raises(ValueError, match="n_waypoints must be an integer"):
+        MultiRobotPathProblem(arena, n_waypoints=2.5)
+    with pytest.raises(ValueError, match="at least one objective"):
+        MultiRobotPathProblem(arena, objectives=())
+    with pytest.raises(ValueError, match="repeat"):
+        MultiRobotPathProblem(arena, objectives=("length", "length"))
+    with pytest.raises(ValueError, match="arena must be an Arena"):
+        MultiRobotPathProblem("case3")
+    with pytest.raises(TypeError, match="colour"):
+        MultiRobotPathProblem(arena, colour="red")
+
+
+def test_edge_touching_is_feasible_and_crossing_is_not():
+    arena = square_arena(robots=[((1, 5), (9, 5))])
+    problem = MultiRobotPathProblem(arena, n_waypoints=3, objectives=("length", "smoothness"))
+    hugging = [[[1, 5], [4, 4], [5, 4], [6, 4], [9, 5]]]  # corner, along the bottom edge, corner
+    crossing = [[[1, 5], [3, 5], [5, 5], [7, 5], [9, 5]]]  # straight through the square
+    corner = [[[1, 5], [4, 6], [4, 6], [6, 6], [9, 5]]]  # zero-length segment at a corner
+    F, G = evaluate(problem, np.array([hugging, crossing, corner], float))
+    assert G.shape == (3, 2)
+    assert G[0, 0] == 0.0
+    assert G[1, 0] == pytest.approx(2.0)
+    assert G[2, 0] == 0.0
+    assert np.all(G[:, 1] == 0.0)  # one robot: never a separation conflict
+    assert F[1, 0] == pytest.approx(8.0)
+    assert F[1, 1] == pytest.approx(0.0)
+
+
+def test_separation_constraint_fires_when_robots_meet():
+    arena = Arena(
+        bounds=(0, 0, 10, 10),
+        obstacles=[[(8, 8), (9, 8), (9, 9)]],
+        robots=[((1, 5), (9, 5)), ((9, 4.9), (1, 4.9))],
+        robot_radius=0.1,
+    )
+    problem = MultiRobotPathProblem(arena, n_waypoints=1, objectives=("length",))
+    head_on = [[[1, 5], [5, 5], [9, 5]], [[9, 4.9], [5, 4.9], [1, 4.9]]]
+    detour = [[[1, 5], [5, 8], [9, 5]], [[9, 4.9], [5, 1], [1, 4.9]]]
+    _, G = evaluate(problem, np.array([head_on, detour], float))
+    assert G[0, -1] == pytest.approx(0.2 - 0.1)  # centres pass 0.1 apart, need 0.2
+    assert G[1, -1] == 0.0
+
+
+def test_separation_constraint_sees_a_robot_waiting_at_its_target():
+    arena = Arena(
+        bounds=(0, 0, 10, 10),
+        obstacles=[[(8, 8), (9, 8), (9, 9)]],
+        robots=[((1, 5), (9, 5)), ((5, 4), (5, 5))],
+        robot_radius=0.1,
+    )
+    problem = MultiRobotPathProblem(arena, n_waypoints=1, objectives=("length",))
+    paths = np.array([[[[1, 5], [5, 5], [9, 5]], [[5, 4], [5, 4.5], [5, 5]]]], float)
+    _, G = evaluate(problem, paths)
+    assert G[0, -1] == pytest.approx(0.2)  # robot 0 runs through robot 1, parked at (5, 5)
+
+
+def test_exact_reference_paths_are_feasible():
+    arena = load_arena("case2_three")
+    problem = MultiRobotPathProblem(arena, n_waypoints=6)
+    X = ReferencePathSampling(fraction_exact=1.0)._do(
+        problem, 1, random_state=np.random.default_rng(0)
+    )
+    G = problem.evaluate(X, return_values_of=["G"])
+    assert np.all(G[0, :-1] == 0.0)  # hugging the inflated corners is no collision
+    lengths = problem.reference_lengths()
+    assert lengths.shape == (3,)
+    assert lengths[1] == pytest.approx(shortest_path(arena, 1)[0])
+    F = problem.evaluate(X, return_values_of=["F"])
+    # a feasible path is never shorter than the exact optimum; the resampled one is close
+    assert lengths.sum() - 1e-9 <= F[0, 0] <= 1.01 * lengths.sum()
+
+
+def test_objective_columns_follow_the_requested_order():
+    arena = load_arena("case3")
+    a = MultiRobotPathProblem(arena, n_waypoints=3, objectives=("makespan", "length"))
+    b = MultiRobotPathProblem(arena, n_waypoints=3, objectives=("length", "makespan"))
+    X = np.random.default_rng(1).uniform(a.xl, a.xu, (5, a.n_var))
+    Fa = a.evaluate(X, return_values_of=["F"])
+    Fb = b.evaluate(X, return_values_of=["F"])
+    np.testing.assert_allclose(Fa, Fb[:, ::-1])
+    assert np.all(Fa[:, 0] <= Fa[:, 1])  # the longest robot path is at most the total
+
+
+def test_runs_with_pymoo_nsga2():
+    problem = MultiRobotPathProblem(
+        load_arena("case1"), n_waypoints=2, objectives=("length", "separation")
+    )
+    res = minimize(problem, NSGA2(pop_size=12), ("n_gen", 4), seed=1, verbose=False)
+    assert res.algorithm.evaluator.n_eval == 48
+    assert res.F is not None and res.F.shape[1] == 2
+    assert problem.decode(res.X).shape[1:] == (2, 4, 2)
