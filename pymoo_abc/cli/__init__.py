@@ -91,6 +91,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="interior waypoints per robot (default: enough for the exact shortest "
         "paths' corners plus 2, at least 6)",
     )
+    p.add_argument(
+        "--sampling",
+        choices=("detour", "reference", "random"),
+        default="detour",
+        help="initial population (default detour: exact shortest paths, detours where robots "
+        "meet, perturbations)",
+    )
     p.add_argument("--json", metavar="OUT.json", help="write the whole front as JSON")
     p.add_argument("--plot", metavar="OUT.png", help="plot the front and its extreme solutions")
     p.add_argument("--gif", metavar="OUT.gif", help="animate the shortest solution")
@@ -127,6 +134,13 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="ADDRESS",
         default=None,
         help="Dask scheduler address (needs pymoo-abc[dask]); runs go to the cluster",
+    )
+    b.add_argument(
+        "--sampling",
+        choices=("detour", "reference", "random"),
+        default="detour",
+        help="initial population on arena problems, the same for every algorithm (default "
+        "detour: exact shortest paths, detours where robots meet, perturbations)",
     )
     b.add_argument(
         "--connect-timeout",
@@ -191,6 +205,7 @@ def _dispatch(args) -> int:
             plot_path=args.plot,
             gif_path=args.gif,
             rows=args.rows,
+            sampling=args.sampling,
         )
     if args.command == "bench":
         from .bench import bench
@@ -205,6 +220,7 @@ def _dispatch(args) -> int:
             scheduler=args.scheduler,
             progress=not args.no_progress,
             connect_timeout=args.connect_timeout,
+            sampling=args.sampling,
         )
     if args.command == "summary":
         from pathlib import Path

@@ -60,18 +60,24 @@ def fix_references(problems: list[str], out: Path) -> dict:
     return refs
 
 
-def check_budget(out: Path, n_eval: int) -> None:
-    """Record the budget in ``bench.json``; a different budget in an existing DIR is an error."""
+def check_budget(out: Path, n_eval: int, sampling: str = "detour") -> None:
+    """Record budget and sampling in ``bench.json``; others in an existing DIR are an error."""
     path = out / "bench.json"
+    new = {"n_eval": n_eval, "sampling": sampling}
     if path.exists():
-        old = json.loads(path.read_text()).get("n_eval")
-        if old != n_eval:
-            raise CliError(
-                f"{out} holds runs with --n-eval {old}; "
-                f"rerun with --n-eval {old} or use a new --out"
-            )
+        try:
+            old = json.loads(path.read_text())
+        except json.JSONDecodeError as exc:
+            raise CliError(f"{path} is not valid JSON: {exc}") from None
+        for key, value in new.items():
+            flag = "--" + key.replace("_", "-")
+            if old.get(key, value) != value:
+                raise CliError(
+                    f"{out} holds runs with {flag} {old[key]}; "
+                    f"rerun with {flag} {old[key]} or use a new --out"
+                )
         return
-    atomic_write_json(path, {"n_eval": n_eval})
+    atomic_write_json(path, new)
 
 
 def completed(out: Path) -> set[tuple[str, str, int]]:
@@ -175,6 +181,7 @@ def bench(
     progress: bool = True,
     checkpoints: int | None = None,
     connect_timeout: float = 10.0,
+    sampling: str = "detour",
 ) -> int:
     """Run (or resume) a benchmark and write its summary.
 
@@ -200,6 +207,9 @@ def bench(
         HV checkpoints per run for the convergence plot.
     connect_timeout : float
         Seconds to wait for the Dask scheduler.
+    sampling : {"detour", "reference", "random"}
+        Initial population of arena problems, the same for every algorithm
+        (:meth:`~pymoo_abc.cli.registry.ProblemSpec.sampling`).
 
     Returns
     -------
@@ -212,7 +222,7 @@ def bench(
         raise CliError("--seeds must be at least 1")
     if n_eval < 1:
         raise CliError("--n-eval must be at least 1")
-    pspecs = [get_problem_spec(p) for p in problems]
+    pspecs = [get_problem_spec(p, sampling=sampling) for p in problems]
     aspecs = [get_algorithm_spec(a) for a in algorithms]
     client = connect(scheduler, connect_timeout)  # fail before anything is written
     own_client = client is not scheduler
@@ -229,6 +239,7 @@ def bench(
             progress,
             checkpoints,
             algorithms,
+            sampling,
         )
     finally:
         if own_client:
@@ -247,6 +258,7 @@ def _bench(
     progress,
     checkpoints,
     algorithms,
+    sampling,
 ) -> int:
     from .summary import write_summary
 
@@ -255,7 +267,7 @@ def _bench(
             (out / sub).mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise CliError(f"cannot create output directory {out}: {exc.strerror}") from None
-    check_budget(out, n_eval)
+    check_budget(out, n_eval, sampling)
     refs = fix_references([p.source for p in pspecs], out)
     done = completed(out)
     tasks = []
@@ -265,7 +277,7 @@ def _bench(
                 if (ps.name, a.name, seed) in done:
                     continue
                 task = Task(ps.source, a.name, seed, n_eval, refs[ps.name]["ref_point"])
-                task.name = ps.name
+                task.name, task.sampling = ps.name, sampling
                 if checkpoints is not None:
                     task.checkpoints = checkpoints
                 tasks.append(task)

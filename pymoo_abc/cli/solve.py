@@ -78,6 +78,7 @@ def solve(
     gif_path: str | None = None,
     rows: int = 10,
     stream=None,
+    sampling: str = "detour",
 ) -> int:
     """Solve an arena and report the front.
 
@@ -99,6 +100,8 @@ def solve(
         Front rows printed (0: all).
     stream : file-like, optional
         Where the table goes (default stdout).
+    sampling : {"detour", "reference", "random"}
+        Initial population (:meth:`~pymoo_abc.cli.registry.ProblemSpec.sampling`).
 
     Returns
     -------
@@ -116,11 +119,7 @@ def solve(
     arena_obj = load_arena_cli(arena)  # a clean error before anything else
     name = arena_obj.name or Path(arena).stem
     task = Task(arena, algorithm, seed, n_eval, None, objectives, n_waypoints, checkpoints=0)
-    from .registry import get_problem_spec
-
-    if get_problem_spec(arena).kind != "arena":
-        raise CliError(f"solve takes an arena, not the test problem {arena!r}")
-
+    task.sampling = sampling
     from pymoo.optimize import minimize
 
     t0 = time.perf_counter()
@@ -171,6 +170,7 @@ def solve(
             "robot_radius": float(problem.arena.robot_radius),
             "clearance": float(problem.arena.clearance),
             "n_waypoints": int(problem.n_waypoints),
+            "sampling": sampling,
             "reference_lengths": [float(v) for v in ref],
             "seconds": seconds,
             "solutions": [

@@ -181,7 +181,10 @@ def write_summary(
         refs = json.loads((out / "reference.json").read_text())
     budget = ""
     if (out / "bench.json").exists():
-        budget = f", budget {json.loads((out / 'bench.json').read_text())['n_eval']} evaluations"
+        cfg = json.loads((out / "bench.json").read_text())
+        budget = f", budget {cfg['n_eval']} evaluations"
+        if "sampling" in cfg:
+            budget += f", initial population on arenas: {cfg['sampling']}"
     head = [
         "# Benchmark summary",
         "",

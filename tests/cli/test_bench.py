@@ -7,9 +7,9 @@ import json
 
 import numpy as np
 import pytest
+from pymoo.indicators.hv import HV
 
 import pymoo_abc.cli.bench as bench_mod
-from pymoo_abc.cli.fronts import hypervolume
 from pymoo_abc.cli.store import RunsFile, read_front
 
 ARGS = ["--problems", "zdt1", "--algorithms", "amoabc", "nsga2", "--seeds", "2", "--n-eval", "300"]
@@ -50,7 +50,9 @@ def test_bench_writes_every_file_and_hv_matches_fronts(run_cli, tmp_path, counti
         assert int(r["n_eval"]) <= 300
         names, F = read_front(out / "fronts" / f"zdt1__{r['algorithm']}__{r['seed']}.csv")
         assert names == ["f1", "f2"] and len(F) > 0
-        assert float(r["hv"]) == pytest.approx(hypervolume(F, np.array([1.1, 1.1])), abs=1e-12)
+        # recomputed with pymoo's own HV and the point of reference.json
+        expected = HV(ref_point=np.array(ref["zdt1"]["ref_point"]))(F)
+        assert float(r["hv"]) == pytest.approx(expected, abs=1e-12)
         assert float(r["igd_plus"]) > 0
         hist = (out / "history" / f"zdt1__{r['algorithm']}__{r['seed']}.csv").read_text()
         last = hist.strip().splitlines()[-1].split(",")
@@ -192,7 +194,7 @@ def test_bench_on_an_arena_with_moead_and_amoabc(run_cli, tmp_path):
     for r in _rows(out):
         names, F = read_front(out / "fronts" / f"case1__{r['algorithm']}__1.csv")
         assert names == ["length", "separation"] and len(F) > 0
-        assert float(r["hv"]) == pytest.approx(hypervolume(F, np.array(ref["ref_point"])))
+        assert float(r["hv"]) == pytest.approx(HV(ref_point=np.array(ref["ref_point"]))(F))
         assert r["igd_plus"] == "nan"  # no analytic front for arenas
 
 
@@ -204,3 +206,12 @@ def test_python_dash_m_runs_the_command():
         [sys.executable, "-m", "pymoo_abc", "list"], capture_output=True, text=True, timeout=120
     )
     assert done.returncode == 0 and "amoabc" in done.stdout
+
+
+def test_bench_refuses_a_different_sampling_in_the_same_dir(run_cli, tmp_path):
+    out = tmp_path / "b"
+    args = ["-p", "case3", "-a", "nsga2", "--seeds", "1", "--n-eval", "100", "--out", out]
+    assert run_cli("bench", *args, "--workers", "1")[0] == 0
+    assert json.loads((out / "bench.json").read_text()) == {"n_eval": 100, "sampling": "detour"}
+    status, _, err = run_cli("bench", *args, "--workers", "1", "--sampling", "random")
+    assert status == 2 and "--sampling detour" in err

@@ -122,3 +122,10 @@ def test_list(run_cli):
     status, out, _ = run_cli("list")
     assert status == 0
     assert "case2_four" in out and "zdt1" in out and "amoabc3-ws" in out
+
+
+def test_unknown_objective_names_it(run_cli):
+    status, _, err = run_cli("solve", "case1", "--objectives", "length,speed")
+    assert status == 2
+    line = _one_clean_line(err)
+    assert "speed" in line and "smoothness" in line
