@@ -11,6 +11,8 @@ and DTLZ2 (whose Pareto sets lie on the lower bound of x2..xn for ZDT,
 which rewards clipping to the bounds), two checks are available: ``zdt1s``/``zdt3s``, ZDT1/ZDT3
 with the Pareto set moved into the interior (``x_i -> |x_i - c_i|`` with ``c_i`` in
 [0.25, 0.75]; same front), and ``zdt4`` (multimodal, optimum in the interior of [-5, 5]).
+The ``dim_rate=...`` entries compare the move-size rule: the default ``"auto"`` is 0.1 on all of
+these problems (at most 30 variables); ``1/n`` and ``2/n`` are ``min(0.1, k / n_var)``.
 
 Example::
 
@@ -84,6 +86,10 @@ ALGORITHMS: dict[str, Callable[[Problem], object]] = {
     "AMOABC amoabc3": lambda p: AMOABC(phi="amoabc3"),
     # the paper's MOABC move: one dimension, random partner, no archive pull
     "AMOABC plain abc": lambda p: AMOABC(phi="abc", dim_rate=0.0, guidance=0.0),
+    # the move-size rule: a fixed rate vs an expected number of moved dimensions
+    "AMOABC dim_rate=0.1": lambda p: AMOABC(dim_rate=0.1),
+    "AMOABC dim_rate=1/n": lambda p: AMOABC(dim_rate=min(0.1, 1 / p.n_var)),
+    "AMOABC dim_rate=2/n": lambda p: AMOABC(dim_rate=min(0.1, 2 / p.n_var)),
     "AMOABC-W abc": lambda p: AMOABC(phi="abc", weights=_weights(p)),
     "AMOABC-W amoabc1": lambda p: AMOABC(phi="amoabc1", weights=_weights(p)),
     "AMOABC-W amoabc2": lambda p: AMOABC(phi="amoabc2", weights=_weights(p)),

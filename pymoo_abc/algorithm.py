@@ -37,8 +37,16 @@ from pymoo_abc.budget import max_evaluations
 from pymoo_abc.fitness import pareto_fitness, roulette, weighted_fitness
 from pymoo_abc.output import AMOABCOutput
 from pymoo_abc.phi import PhiRule, get_phi
-from pymoo_abc.search import REPAIRS, move_mask, neighbour_move, partners, repair_bounds
+from pymoo_abc.search import (
+    REPAIRS,
+    auto_dim_rate,
+    move_mask,
+    neighbour_move,
+    partners,
+    repair_bounds,
+)
 from pymoo_abc.selection import TIE_POLICIES, greedy_replace
+from pymoo_abc.violation import evaluated_arrays
 
 _ALGORITHM_KWARGS = frozenset(inspect.signature(Algorithm.__init__).parameters) - {"self", "kwargs"}
 
@@ -112,9 +120,20 @@ class AMOABC(Algorithm):
     weights : sequence of float, optional
         ``None``: Pareto mode. Otherwise non-negative weights summing to 1, one per objective:
         the weighted-sum mode (Eq. 9) with Eq. 5's fitness and Eq. 7's roulette on the scalar cost.
-    dim_rate : float
+    dim_rate : float or "auto"
         Probability that a move changes each dimension (at least one always changes); 0 is the
-        classic one-dimension move. Default 0.1 (0.05 and 0.2 were within noise on average).
+        classic one-dimension move. ``"auto"`` (the default, resolved in ``setup`` as
+        ``dim_rate_``) is 0.1 for up to 100 variables and ``1 / n_var`` beyond, i.e. about two
+        moved dimensions per move. On ZDT1/ZDT3/DTLZ2 (12-30 variables) 0.05 and 0.2 were
+        within noise of 0.1, and 0.1 was best on the paper arenas with 8-12 waypoints
+        (32-96 variables). With more variables 0.1 moves too many coordinates at once for
+        the colony to untangle two robots that meet: on ``case2_four`` seeded with the exact
+        shortest paths (``problems.ReferencePathSampling``), 10,000 evaluations, 0.1 reached a
+        feasible front in 1 of 3 seeds at 144 variables (18 waypoints) and 0 of 3 at 280 (35),
+        ``1 / n_var`` in 3 of 3 and 6 of 6, and ``10 / n_var`` only in 4 of 6 at 280. Below 100
+        variables ``1 / n_var`` reached feasibility sooner but gave a lower median
+        hypervolume (``case2_four`` with 12 waypoints, 8 seeds: 0.70 against 0.86; NSGA-II
+        0.61), hence the switch at 100.
     guidance : float
         ``psi_max``: the pull toward a random archive member (the best source in the weighted
         mode) is ``psi * (a_j - x_j)`` with ``psi ~ U[0, guidance]``; 0 gives the plain Eq. 6.
@@ -141,7 +160,7 @@ class AMOABC(Algorithm):
         archive_size: int = 100,
         phi: str | PhiRule | Callable[..., Any] = "amoabc1",
         weights: Sequence[float] | None = None,
-        dim_rate: float = 0.1,
+        dim_rate: float | str = "auto",
         guidance: float = 1.5,
         on_tie: str = "keep",
         repair: str = "clip",
@@ -159,7 +178,15 @@ class AMOABC(Algorithm):
         self.archive_size = _check_int("archive_size", archive_size, 1)
         self.phi = get_phi(phi)
         self.weights = _check_weights(weights)
-        self.dim_rate = _check_float("dim_rate", dim_rate, 0.0, 1.0)
+        if isinstance(dim_rate, str):
+            if dim_rate != "auto":
+                raise ValueError(
+                    f"dim_rate: expected a number in [0, 1] or 'auto', got {dim_rate!r}"
+                )
+            self.dim_rate: float | str = dim_rate
+        else:
+            self.dim_rate = _check_float("dim_rate", dim_rate, 0.0, 1.0)
+        self.dim_rate_ = self.dim_rate if not isinstance(self.dim_rate, str) else math.nan
         self.guidance = _check_float("guidance", guidance, 0.0, math.inf)
         if on_tie not in TIE_POLICIES:
             raise ValueError(f"on_tie: expected one of {TIE_POLICIES}, got {on_tie!r}")
@@ -181,6 +208,7 @@ class AMOABC(Algorithm):
         self.n_abandoned = 0
         self.phase = EMPLOYED
         self._parents: np.ndarray | None = None
+        self._asked: tuple[Population, np.ndarray] | None = None  # last infill and its X
         self._pending: list[tuple[Population, np.ndarray, np.ndarray, np.ndarray]] = []
         self._max_evals = math.inf
 
@@ -198,6 +226,7 @@ class AMOABC(Algorithm):
         self.xl = np.broadcast_to(np.asarray(xl, dtype=float), (problem.n_var,))
         self.xu = np.broadcast_to(np.asarray(xu, dtype=float), (problem.n_var,))
         self.limit_ = self.limit if self.limit is not None else self.n_sources * problem.n_var
+        self.dim_rate_ = auto_dim_rate(problem.n_var) if self.dim_rate == "auto" else self.dim_rate
         self._max_evals = max_evaluations(self.termination)
         self.phi.setup(self)
 
@@ -213,7 +242,7 @@ class AMOABC(Algorithm):
 
     def _initialize_advance(self, infills: Population | None = None, **kwargs: Any) -> None:
         self.pop = infills
-        self._X, F, self._CV = self._arrays(infills)
+        self._X, F, self._CV = evaluated_arrays(self.problem, infills)
         self._F = F if self.weights is None else (F @ self.weights)[:, None]
         self.trials = np.zeros(len(infills), dtype=int)
         self.pareto_archive = ParetoArchive(self.archive_size).add(infills, self._X, F, self._CV)
@@ -236,7 +265,9 @@ class AMOABC(Algorithm):
             X = self.xl + u * (self.xu - self.xl)
         else:
             X = self._neighbours(parents)
-        return Population.new(X=X)
+        pop = Population.new(X=X)
+        self._asked = (pop, X)
+        return pop
 
     def _advance(self, infills: Population | None = None, **kwargs: Any) -> bool:
         if infills is None or len(infills) != len(self._parents):
@@ -245,6 +276,7 @@ class AMOABC(Algorithm):
             )
         if len(infills):
             X, F_all, CV = self._arrays(infills)
+            self._asked = None
             self._pending.append((infills, X, F_all, CV))
             F = F_all if self.weights is None else (F_all @ self.weights)[:, None]
             if self.phase == SCOUT:
@@ -289,9 +321,13 @@ class AMOABC(Algorithm):
         return pop if remaining >= len(pop) else pop[: max(int(remaining), 0)]
 
     def _arrays(self, pop: Population) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``X``, ``F`` and the constraint violation (1-D, 0 when feasible) of ``pop``."""
-        X, F, CV = pop.get("X", "F", "CV")
-        return X, F, np.maximum(CV[:, 0], 0.0)
+        """``X``, ``F`` and the constraint violation (1-D, 0 when feasible) of ``pop``.
+
+        ``X`` is not read back when ``pop`` is the population the last ``ask`` handed out.
+        """
+        asked = self._asked
+        X = asked[1] if asked is not None and asked[0] is pop else None
+        return evaluated_arrays(self.problem, pop, X)
 
     def _replace(self, idx, rows, off, X, F, CV) -> None:
         self.pop[idx] = off[rows]
@@ -326,7 +362,7 @@ class AMOABC(Algorithm):
         partner = X_src[partners(parents, self.n_sources, rng)]
         shape = (len(parents), n_var)
         phi = self.phi(self, shape)
-        mask = move_mask(len(parents), n_var, self.dim_rate, rng)
+        mask = move_mask(len(parents), n_var, self.dim_rate_, rng)
         guide = psi = None
         if self.guidance > 0:
             guide = self._guides(len(parents))

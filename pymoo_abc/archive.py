@@ -35,17 +35,25 @@ from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 
 
 def _compare(P: np.ndarray, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``le[i, j]``: ``P[i] <= Q[j]`` in every objective; ``eq[i, j]``: ``P[i] == Q[j]``.
+    """``le[i, j]``: ``P[i] <= Q[j]`` in every objective; ``ge[i, j]``: ``P[i] >= Q[j]``.
 
     A loop over the (few) objectives of 2-D comparisons, much faster than 3-D broadcasting.
     """
     le = np.ones((len(P), len(Q)), dtype=bool)
-    eq = np.ones((len(P), len(Q)), dtype=bool)
+    ge = np.ones((len(P), len(Q)), dtype=bool)
     for k in range(P.shape[1]):
         p, q = P[:, k, None], Q[None, :, k]
         le &= p <= q
-        eq &= p == q
-    return le, eq
+        ge &= p >= q
+    return le, ge
+
+
+def _weakly_dominates(P: np.ndarray) -> np.ndarray:
+    """``le[i, j]``: ``P[i] <= P[j]`` in every objective."""
+    le = np.ones((len(P), len(P)), dtype=bool)
+    for k in range(P.shape[1]):
+        le &= P[:, k, None] <= P[None, :, k]
+    return le
 
 
 @functools.cache
@@ -160,20 +168,23 @@ class ParetoArchive:
             return self
         # incremental update of a feasible, non-dominated, duplicate-free archive
         rows = np.flatnonzero(CV <= 0)
-        if len(rows):
-            # candidates weakly dominated by (or equal to) an archive member cannot enter
-            le, _ = _compare(self.F, F[rows])
-            rows = rows[~le.any(axis=0)]
+        if len(rows) == 0:
+            return self
+        # candidates weakly dominated by (or equal to) an archive member cannot enter;
+        # ge[a, r]: candidate r weakly dominates archive member a (kept for the last step)
+        le, ge = _compare(self.F, F[rows])
+        enter = ~le.any(axis=0)
+        rows, ge = rows[enter], ge[:, enter]
         if len(rows) == 0:
             return self
         C = F[rows]
-        le, eq = _compare(C, C)  # le[i, j]: i weakly dominates j; eq[i, j]: equal
-        earlier = np.triu(np.ones((len(C), len(C)), dtype=bool), k=1)  # earlier[i, j]: i < j
-        beaten = ((le & ~eq) | (eq & earlier)).any(axis=0)
+        # among the candidates, drop the dominated ones and all but the first of equal ones
+        le = _weakly_dominates(C)  # le[i, j]: i weakly dominates j; equal when le & le.T
+        order = np.arange(len(C))
+        beaten = (le & (~le.T | (order[:, None] < order[None, :]))).any(axis=0)
         rows, C = rows[~beaten], C[~beaten]
         # archive members dominated by an entering candidate leave (equality is excluded above)
-        le, _ = _compare(C, self.F)
-        stay = np.flatnonzero(~le.any(axis=0))
+        stay = np.flatnonzero(~ge[:, ~beaten].any(axis=1))
         pop = Population.merge(self.pop[stay], new[rows])
         X = np.vstack([self.X[stay], X[rows]])
         F = np.vstack([self.F[stay], C])

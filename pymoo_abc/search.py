@@ -18,6 +18,22 @@ import numpy as np
 
 REPAIRS = ("clip", "random", "reflect")
 
+#: ``dim_rate="auto"``: this rate up to ``AUTO_MAX_VARS`` variables, ``1 / n_var`` beyond
+AUTO_DIM_RATE = 0.1
+AUTO_MAX_VARS = 100
+
+
+def auto_dim_rate(n_var: int) -> float:
+    """The ``dim_rate="auto"`` rule: ``0.1`` if ``n_var <= 100`` else ``1 / n_var``.
+
+    Beyond 100 variables a move then changes about two dimensions (the forced one plus one
+    expected); see :class:`~pymoo_abc.AMOABC` for the measurements behind the rule.
+    """
+    n_var = int(n_var)
+    if n_var < 1:
+        raise ValueError(f"n_var: expected a positive integer, got {n_var}")
+    return AUTO_DIM_RATE if n_var <= AUTO_MAX_VARS else 1.0 / n_var
+
 
 def move_mask(
     n: int, n_var: int, dim_rate: float, random_state: np.random.Generator

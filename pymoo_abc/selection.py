@@ -78,16 +78,20 @@ def greedy_replace(
         raise ValueError(f"on_tie: expected one of {TIE_POLICIES}, got {on_tie!r}")
     F_parent, F_cand = np.atleast_2d(F_parent), np.atleast_2d(F_cand)
     CV_parent, CV_cand = np.ravel(CV_parent), np.ravel(CV_cand)
-    rel = constraint_domination(F_cand, CV_cand, F_parent, CV_parent)
-    both_feas = (CV_parent <= 0) & (CV_cand <= 0)
-    equal = np.where(both_feas, np.all(F_cand == F_parent, axis=1), CV_cand == CV_parent)
-    tie = (rel == 0) & ~equal
+    # the relation of constraint_domination, in fewer passes: of two feasible rows the
+    # candidate wins when it weakly dominates (dominance or an exact tie) and, by the policy,
+    # when neither weakly dominates the other; otherwise the lower (or equal) violation wins
+    cand_le = (F_cand <= F_parent).all(axis=1)
     if on_tie == "keep":
-        take_tie = np.zeros(len(rel), dtype=bool)
-    elif on_tie == "replace":
-        take_tie = np.ones(len(rel), dtype=bool)
+        take_feas = cand_le
     else:
-        if random_state is None:
+        if on_tie == "replace":
+            take_tie = np.ones(len(cand_le), dtype=bool)
+        elif random_state is None:
             raise ValueError("random_state: required by on_tie='random'")
-        take_tie = random_state.random(len(rel)) < 0.5
-    return (rel == 1) | ((rel == 0) & equal) | (tie & take_tie)
+        else:
+            take_tie = random_state.random(len(cand_le)) < 0.5
+        parent_le = (F_parent <= F_cand).all(axis=1)
+        take_feas = cand_le | (~parent_le & take_tie)
+    both_feas = (CV_parent <= 0) & (CV_cand <= 0)
+    return np.where(both_feas, take_feas, CV_cand <= CV_parent)

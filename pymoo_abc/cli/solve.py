@@ -58,7 +58,7 @@ def front_table(problem, F: np.ndarray, paths: np.ndarray, rows: int) -> str:
     head = ["#"] + names + [f"L{i + 1}" for i in range(problem.arena.n_robots)] + ["gap %"]
     body = []
     for i in _pick_rows(len(F), rows):
-        cells = [str(i)] + [f"{v:.4g}" for v in F[i]] + [f"{v:.3f}" for v in lengths[i]]
+        cells = [str(i)] + [f"{v:.4f}" for v in F[i]] + [f"{v:.3f}" for v in lengths[i]]
         body.append(cells + [f"{gap[i]:.2f}"])
     body.append(["exact"] + ["" for _ in names] + [f"{v:.3f}" for v in ref] + ["0.00"])
     widths = [max(len(r[c]) for r in [head] + body) for c in range(len(head))]

@@ -230,6 +230,7 @@ def test_infeasible_only_problem_reports_least_infeasible():
         ({"weights": [-0.5, 1.5]}, "weights"),
         ({"weights": [[0.5, 0.5]]}, "weights"),
         ({"dim_rate": 1.5}, "dim_rate"),
+        ({"dim_rate": "many"}, "dim_rate"),
         ({"guidance": -1}, "guidance"),
         ({"on_tie": "coin"}, "on_tie"),
         ({"repair": "wrap"}, "repair"),
@@ -266,3 +267,18 @@ def test_minimize_does_not_touch_the_template():
     minimize(get_problem("zdt1"), alg, ("n_eval", 100), seed=1)
     assert alg.pareto_archive is None and alg.termination is None
     assert not hasattr(alg, "archive") or alg.archive is None
+
+
+@pytest.mark.parametrize("n_var, rate", [(12, 0.1), (100, 0.1), (101, 1 / 101), (280, 1 / 280)])
+def test_auto_dim_rate_resolved_at_setup(n_var, rate):
+    algorithm = AMOABC(n_sources=5)
+    assert algorithm.dim_rate == "auto"
+    algorithm.setup(get_problem("zdt1", n_var=n_var), termination=("n_eval", 50), seed=1)
+    assert algorithm.dim_rate_ == rate
+
+
+def test_auto_dim_rate_is_the_fixed_rate_it_names():
+    problem = get_problem("zdt1", n_var=120)
+    a = minimize(problem, AMOABC(n_sources=6), ("n_eval", 300), seed=4)
+    b = minimize(problem, AMOABC(n_sources=6, dim_rate=1 / 120), ("n_eval", 300), seed=4)
+    assert np.array_equal(a.F, b.F)

@@ -107,3 +107,20 @@ def test_update_archive_any_n_obj(n_obj):
     assert 1 <= len(arch) <= 10
     if n_obj == 1:
         assert len(arch) == 1 and arch[0].F[0] == F.min()
+
+
+@settings(max_examples=40, deadline=None)
+@given(pools(), st.integers(1, 5))
+def test_incremental_archive_equals_sorting_the_pool(pool, n_batches):
+    # without truncation, merging batch by batch gives the pool's archive (older copies first)
+    F, CV, _ = pool
+    arch = ParetoArchive(len(F) + 1)
+    for rows in np.array_split(np.arange(len(F)), n_batches):
+        arch.add(Population.new(X=F[rows], F=F[rows], G=CV[rows, None]))
+    keep = select_archive(F, CV, len(F) + 1)
+    if not np.any(CV <= 0):
+        assert np.array_equal(arch.F, F[keep])
+        return
+    got = arch.F[np.lexsort(arch.F.T[::-1])]
+    want = F[keep][np.lexsort(F[keep].T[::-1])]
+    assert np.array_equal(got, want)

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from pymoo_abc.search import move_mask, neighbour_move, partners, repair_bounds
+from pymoo_abc.search import auto_dim_rate, move_mask, neighbour_move, partners, repair_bounds
 
 
 def test_mask_rate_and_at_least_one():
@@ -48,3 +48,10 @@ def test_repairs_stay_in_bounds(method):
 def test_unknown_repair():
     with pytest.raises(ValueError, match="repair"):
         repair_bounds(np.zeros((1, 1)) + 2, np.zeros((1, 1)), 0, 1, "bounce", None)
+
+
+def test_auto_dim_rate_rule():
+    assert auto_dim_rate(30) == 0.1 and auto_dim_rate(100) == 0.1
+    assert auto_dim_rate(200) == 1 / 200
+    with pytest.raises(ValueError, match="n_var"):
+        auto_dim_rate(0)

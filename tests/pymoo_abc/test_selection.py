@@ -69,3 +69,27 @@ def test_bad_policy():
         greedy_replace(np.zeros((1, 2)), np.zeros(1), np.zeros((1, 2)), np.zeros(1), "maybe")
     with pytest.raises(ValueError, match="random_state"):
         greedy_replace(np.zeros((1, 2)), np.zeros(1), np.ones((1, 2)), np.zeros(1), "random")
+
+
+def _reference_take(Fp, CVp, Fc, CVc, take_tie):
+    """The rule spelled out through constraint_domination (the module docstring)."""
+    rel = constraint_domination(Fc, CVc, Fp, CVp)
+    both = (CVp <= 0) & (CVc <= 0)
+    equal = np.where(both, np.all(Fc == Fp, axis=1), CVc == CVp)
+    return (rel == 1) | ((rel == 0) & equal) | ((rel == 0) & ~equal & take_tie)
+
+
+@pytest.mark.parametrize("on_tie", ["keep", "replace", "random"])
+def test_greedy_replace_matches_constraint_domination(on_tie):
+    rng = np.random.default_rng(3)
+    n = 500
+    # a small grid: many exact ties in objectives and violations
+    Fp, Fc = rng.integers(0, 3, (n, 3)).astype(float), rng.integers(0, 3, (n, 3)).astype(float)
+    CVp = rng.choice([0.0, 0.0, 0.5, 1.0], n)
+    CVc = rng.choice([0.0, 0.0, 0.5, 1.0], n)
+    got = greedy_replace(Fp, CVp, Fc, CVc, on_tie, np.random.default_rng(7))
+    if on_tie == "random":
+        take_tie = np.random.default_rng(7).random(n) < 0.5
+    else:
+        take_tie = np.full(n, on_tie == "replace")
+    assert np.array_equal(got, _reference_take(Fp, CVp, Fc, CVc, take_tie))
