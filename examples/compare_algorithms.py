@@ -13,6 +13,8 @@ with the Pareto set moved into the interior (``x_i -> |x_i - c_i|`` with ``c_i``
 [0.25, 0.75]; same front), and ``zdt4`` (multimodal, optimum in the interior of [-5, 5]).
 The ``dim_rate=...`` entries compare the move-size rule: the default ``"auto"`` is 0.1 on all of
 these problems (at most 30 variables); ``1/n`` and ``2/n`` are ``min(0.1, k / n_var)``.
+The ``guide=``/``reseed_after=``/``on_tie=crowding`` entries switch one diversity mechanism
+(see :class:`~pymoo_abc.AMOABC`); "previous defaults" has neither crowding guides nor re-seeding.
 
 Example::
 
@@ -90,6 +92,14 @@ ALGORITHMS: dict[str, Callable[[Problem], object]] = {
     "AMOABC dim_rate=0.1": lambda p: AMOABC(dim_rate=0.1),
     "AMOABC dim_rate=1/n": lambda p: AMOABC(dim_rate=min(0.1, 1 / p.n_var)),
     "AMOABC dim_rate=2/n": lambda p: AMOABC(dim_rate=min(0.1, 2 / p.n_var)),
+    # diversity mechanisms (defaults: guide="crowding", reseed_after=8, on_tie="keep")
+    "AMOABC previous defaults": lambda p: AMOABC(guide="uniform", reseed_after=None),
+    "AMOABC guide=uniform": lambda p: AMOABC(guide="uniform"),
+    "AMOABC reseed_after=None": lambda p: AMOABC(reseed_after=None),
+    "AMOABC reseed_after=3": lambda p: AMOABC(reseed_after=3),
+    "AMOABC reseed_after=5": lambda p: AMOABC(reseed_after=5),
+    "AMOABC on_tie=crowding": lambda p: AMOABC(on_tie="crowding"),
+    "AMOABC guidance=2.0": lambda p: AMOABC(guidance=2.0),
     "AMOABC-W abc": lambda p: AMOABC(phi="abc", weights=_weights(p)),
     "AMOABC-W amoabc1": lambda p: AMOABC(phi="amoabc1", weights=_weights(p)),
     "AMOABC-W amoabc2": lambda p: AMOABC(phi="amoabc2", weights=_weights(p)),

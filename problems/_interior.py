@@ -92,29 +92,39 @@ def _candidate_pairs(seg: _Segments, pe: PreparedEdges, eps: float):
 
 
 class _Segments:
-    """Per-segment quantities used by :func:`interior_length` (structure of arrays)."""
+    """Per-segment quantities used by :func:`interior_length` (structure of arrays).
+
+    ``table`` holds the per-segment columns the dense pass gathers, so one row ``take`` fetches
+    them all: ``px, py, dx, dy, inv_dd, c0, tol``.
+    """
 
     def __init__(self, p: np.ndarray, q: np.ndarray, eps: float) -> None:
-        self.px, self.py = p[:, 0].copy(), p[:, 1].copy()
-        self.dx, self.dy = q[:, 0] - p[:, 0], q[:, 1] - p[:, 1]
+        table = np.empty((len(p), 7))
+        self.table = table
+        table[:, 0:2] = p
+        np.subtract(q, p, out=table[:, 2:4])
+        self.px, self.py, self.dx, self.dy = table[:, 0], table[:, 1], table[:, 2], table[:, 3]
         dd = self.dx * self.dx + self.dy * self.dy
         self.length = np.sqrt(dd)
         self.live = self.length > eps
         with np.errstate(divide="ignore"):
             self.inv_dd = np.where(self.live, 1.0 / dd, 0.0)
-        self.c0 = self.dx * self.py - self.dy * self.px
-        self.dconj = self.dx - 1j * self.dy
-        self.tol = eps * self.length
+        table[:, 4] = self.inv_dd
+        self.c0 = table[:, 5]
+        np.subtract(self.dx * self.py, self.dy * self.px, out=self.c0)
+        self.tol = table[:, 6]
+        np.multiply(self.length, eps, out=self.tol)
         self.lo_x = np.minimum(p[:, 0], q[:, 0]) - eps
         self.hi_x = np.maximum(p[:, 0], q[:, 0]) + eps
         self.lo_y = np.minimum(p[:, 1], q[:, 1]) - eps
         self.hi_y = np.maximum(p[:, 1], q[:, 1]) + eps
 
-    def params(self, s: np.ndarray, *points: tuple[np.ndarray, np.ndarray]) -> list[np.ndarray]:
-        """Parameters ``t`` of the projections of points ``(vx, vy)`` onto lines ``s``."""
-        px, py = self.px.take(s), self.py.take(s)
-        dx, dy, inv = self.dx.take(s), self.dy.take(s), self.inv_dd.take(s)
-        return [((vx - px) * dx + (vy - py) * dy) * inv for vx, vy in points]
+
+def _params(rows: np.ndarray, *points: tuple[np.ndarray, np.ndarray]) -> list[np.ndarray]:
+    """Parameters ``t`` of the projections of points ``(vx, vy)`` onto the lines of ``rows``
+    (rows of :attr:`_Segments.table`)."""
+    px, py, dx, dy, inv = rows[:, 0], rows[:, 1], rows[:, 2], rows[:, 3], rows[:, 4]
+    return [((vx - px) * dx + (vy - py) * dy) * inv for vx, vy in points]
 
 
 def _segment_meets_box(seg: _Segments, s: np.ndarray, box: np.ndarray, eps: float) -> np.ndarray:
@@ -146,29 +156,26 @@ def _pairs_length(
     found_r: list[np.ndarray | None] = []
     overlap = np.zeros(n_seg)
     any_on = False
-    m = min(per, len(sp))
-    buf_v = np.empty((m, width), dtype=complex)
-    buf_c = np.empty((m, width))
-    buf_l = np.empty((m, width), dtype=bool)
-    buf_r = np.empty((m, width), dtype=bool)
-    buf_on = np.empty((m, width), dtype=bool)
-    buf_x = np.empty((m, width - 1), dtype=bool)
     pvx, pvy = pe.vx.ravel(), pe.vy.ravel()
     for k0 in range(0, len(sp), per):
         s = sp[k0 : k0 + per]
         r = rp[k0 : k0 + per]
-        h = len(s)
-        # |d| * signed distance of each vertex to the segment's line: Im(conj(d) v) - c0
-        v = pe.vc.take(r, axis=0, out=buf_v[:h])
-        v *= seg.dconj.take(s)[:, None]
-        c = np.subtract(v.imag, seg.c0.take(s)[:, None], out=buf_c[:h])
-        tol = seg.tol.take(s)[:, None]
-        above_l = np.greater(c, tol, out=buf_l[:h])  # on-line vertices count as below
-        above_r = np.greater_equal(c, -tol, out=buf_r[:h])  # ... or as above
-        on = np.not_equal(above_r, above_l, out=buf_on[:h])
+        rows = seg.table.take(s, axis=0)
+        # |d| * signed distance of each vertex to the segment's line: dx vy - dy vx - c0
+        c = pe.vy.take(r, axis=0)
+        c *= rows[:, 2:3]
+        w = pe.vx.take(r, axis=0)
+        w *= rows[:, 3:4]
+        c -= w
+        c -= rows[:, 5:6]
+        tol = rows[:, 6:7]
+        above_l = c > tol  # on-line vertices count as below
+        np.abs(c, out=w)
+        on = w <= tol  # within tol of the line
         chunk_on = bool(on.any())
         if chunk_on:
             any_on = True
+            above_r = above_l | on  # ... or as above
             x_l = above_l[:, 1:] != above_l[:, :-1]
             x_r = above_r[:, 1:] != above_r[:, :-1]
             f = np.flatnonzero(x_l | x_r)
@@ -177,13 +184,15 @@ def _pairs_length(
                 ic = col // (width - 1)
                 gv = r.take(ic) * width + (col - ic * (width - 1))  # vertex index in pe.vx
                 sc = s.take(ic)
-                ta, tb = seg.params(
-                    sc, (pvx.take(gv), pvy.take(gv)), (pvx.take(gv + 1), pvy.take(gv + 1))
+                ta, tb = _params(
+                    rows.take(ic, axis=0),
+                    (pvx.take(gv), pvy.take(gv)),
+                    (pvx.take(gv + 1), pvy.take(gv + 1)),
                 )
                 ov = np.clip(np.maximum(ta, tb), 0, 1) - np.clip(np.minimum(ta, tb), 0, 1)
                 overlap += np.bincount(sc, weights=ov, minlength=n_seg)
         else:
-            f = np.flatnonzero(np.not_equal(above_l[:, 1:], above_l[:, :-1], out=buf_x[:h]))
+            f = np.flatnonzero(above_l[:, 1:] != above_l[:, :-1])
         if len(f) == 0:
             continue
         i = f // (width - 1)
@@ -193,7 +202,11 @@ def _pairs_length(
         cf = c.ravel()
         ca = cf.take(va)
         cb = cf.take(va + 1)
-        ta, tb = seg.params(si, (pvx.take(gv), pvy.take(gv)), (pvx.take(gv + 1), pvy.take(gv + 1)))
+        ta, tb = _params(
+            rows.take(i, axis=0),
+            (pvx.take(gv), pvy.take(gv)),
+            (pvx.take(gv + 1), pvy.take(gv + 1)),
+        )
         with np.errstate(divide="ignore", invalid="ignore"):
             t = (ca * tb - cb * ta) / (ca - cb)
         if chunk_on:  # snap on-line vertices: use their own parameter
@@ -211,15 +224,15 @@ def _pairs_length(
     s = np.concatenate(found_s)
     c = np.clip(np.concatenate(found_t), 0.0, 1.0)
     order = np.argsort(s + 1j * c)  # lexicographic: by segment, then parameter
-    s = s[order]
-    c = c[order]
+    s = s.take(order)
+    c = c.take(order)
     if not any_on:  # both shifted lines see the same crossings and there is no overlap
         return _alternating_sum(s, c, None, n_seg)
     total = -overlap
     for flags in (found_l, found_r):
         f = np.concatenate(
             [np.ones(len(t), bool) if x is None else x for x, t in zip(flags, found_t, strict=True)]
-        )[order]
+        ).take(order)
         total += _alternating_sum(s, c, f, n_seg)
     return np.maximum(total, 0.0) * 0.5
 

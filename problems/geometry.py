@@ -51,6 +51,8 @@ arrival is seen.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from ._edges import PreparedEdges, prepare_edges
@@ -58,9 +60,9 @@ from ._interior import interior_length as _interior_length
 
 __all__ = ["PreparedEdges", "interior_length", "min_sync_distance", "prepare_edges"]
 
-#: Smallest element budget per block of (individual, pair, breakpoint) rows in
-#: :func:`min_sync_distance` (blocks grow to 4x this for large populations).
-_DBLOCK = 1 << 12
+#: Element budget per block of (individual, pair) rows times merged breakpoints in
+#: :func:`min_sync_distance` (keeps the temporaries cache-sized and memory bounded).
+_DBLOCK = 1 << 15
 
 
 def interior_length(p: np.ndarray, q: np.ndarray, edges: np.ndarray | PreparedEdges) -> np.ndarray:
@@ -135,61 +137,88 @@ def min_sync_distance(paths: np.ndarray) -> np.ndarray:
         x = np.concatenate([x, x], axis=2)
         k = 2
     seg = np.diff(x, axis=2)  # (N, R, K-1, 2)
-    seg_len = np.hypot(seg[..., 0], seg[..., 1])
-    times = np.concatenate([np.zeros((n, n_rob, 1)), np.cumsum(seg_len, axis=2)], axis=2)
-    ia, ib = np.triu_indices(n_rob, 1)
-    n_pair = len(ia)
-    # rows = (individual, pair), processed in blocks of rows (bounded, cache-sized temporaries)
+    seg_len = np.sqrt(seg[..., 0] ** 2 + seg[..., 1] ** 2)
+    times = np.zeros((n, n_rob, k))
+    np.cumsum(seg_len, axis=2, out=times[:, :, 1:])
     legs = _Legs(x, seg, seg_len, times)
+    ia, ib = _pairs(n_rob)
+    n_pair = len(ia)
+    base = np.arange(n)[:, None] * n_rob
+    ra = (base + ia).ravel()  # flat robot indices of every (individual, pair) row
+    rb = (base + ib).ravel()
+    # rows processed in blocks of bounded size (cache-sized temporaries)
+    per = max(1, _DBLOCK // (2 * k))
     best = np.empty(n * n_pair)
-    block = min(4 * _DBLOCK, max(_DBLOCK, n * n_pair * 2 * k // 8))
-    per = max(1, block // (2 * k))
     for r0 in range(0, n * n_pair, per):
-        rows = np.arange(r0, min(n * n_pair, r0 + per))
-        ind, pair = np.divmod(rows, n_pair)
-        best[rows] = _pair_min(legs, ind * n_rob + ia.take(pair), ind * n_rob + ib.take(pair))
+        best[r0 : r0 + per] = _pair_min(legs, ra[r0 : r0 + per], rb[r0 : r0 + per])
     return np.sqrt(best.reshape(n, n_pair).min(axis=1))
 
 
+@functools.lru_cache(maxsize=16)
+def _pairs(n_rob: int) -> tuple[np.ndarray, np.ndarray]:
+    """``np.triu_indices(n_rob, 1)``, cached (it costs more than the rest for small inputs)."""
+    return np.triu_indices(n_rob, 1)
+
+
 class _Legs:
-    """Flat per-leg tables: start point, start time and velocity of every robot's legs.
+    """Flat per-leg tables of every robot's legs, as complex numbers ``x + iy``.
 
     Leg ``K - 1`` of each robot is the wait at its target (velocity 0), so a robot's leg at a
-    time is "its breakpoints passed - 1".
+    time is "its breakpoints passed - 1".  On leg ``l`` the position at time ``t`` is
+    ``start[l] + (t - t0[l]) * vel[l]``, stored as ``origin[l] + t * vel[l]``.
     """
 
     def __init__(self, x, seg, seg_len, times) -> None:
         n, n_rob, k = times.shape
-        vel = np.zeros((n, n_rob, k, 2))
-        vel[:, :, :-1] = seg / np.where(seg_len > 0, seg_len, 1.0)[..., None]  # 0 on 0-length
+        vel = np.zeros((n, n_rob, k), dtype=complex)
+        inv = 1.0 / np.where(seg_len > 0, seg_len, 1.0)  # velocity 0 on 0-length segments
+        vel.real[:, :, :-1] = seg[..., 0] * inv
+        vel.imag[:, :, :-1] = seg[..., 1] * inv
         self.k = k
-        self.sx, self.sy = x[..., 0].ravel(), x[..., 1].ravel()
-        self.vx, self.vy = vel[..., 0].ravel(), vel[..., 1].ravel()
         self.t0 = times.ravel()
+        self.vel = vel.ravel()
+        origin = np.empty((n, n_rob, k), dtype=complex)
+        origin.real = x[..., 0]
+        origin.imag = x[..., 1]
+        origin -= times * vel
+        self.origin = origin.ravel()
 
 
 def _pair_min(legs: _Legs, ra: np.ndarray, rb: np.ndarray) -> np.ndarray:
     """Squared minimum distance of robot pairs ``(ra[j], rb[j])`` (flat robot indices)."""
     k = legs.k
-    steps = np.arange(k)
-    both = legs.t0.take(np.concatenate([(ra * k)[:, None] + steps, (rb * k)[:, None] + steps], 1))
-    order = np.argsort(both, axis=1, kind="stable")  # merged breakpoints; a's first on ties
     width = 2 * k
-    tau = both.ravel().take(order + (np.arange(len(ra)) * width)[:, None])
+    idx = np.empty((len(ra), width), dtype=np.intp)
+    steps = np.arange(k)
+    np.add((ra * k)[:, None], steps, out=idx[:, :k])
+    np.add((rb * k)[:, None], steps, out=idx[:, k:])
+    both = legs.t0.take(idx)
+    order = np.argsort(both, axis=1, kind="stable")  # merged breakpoints; a's first on ties
+    tau = np.take_along_axis(both, order, axis=1)
     passed_a = np.cumsum(order < k, axis=1)  # >= 1: a's breakpoint 0 comes first
-    la = (ra * k - 1)[:, None] + passed_a
-    lb = (rb * k)[:, None] + np.maximum(np.arange(width) - passed_a, 0)
-    dta = tau - legs.t0.take(la)
-    dtb = tau - legs.t0.take(lb)
-    ex = legs.sx.take(la) - legs.sx.take(lb) + dta * legs.vx.take(la) - dtb * legs.vx.take(lb)
-    ey = legs.sy.take(la) - legs.sy.take(lb) + dta * legs.vy.take(la) - dtb * legs.vy.take(lb)
+    lb = np.arange(width) - passed_a
+    np.maximum(lb, 0, out=lb)
+    lb += (rb * k)[:, None]
+    la = passed_a
+    la += (ra * k - 1)[:, None]
+    # relative position a - b at every merged breakpoint
+    e = legs.vel.take(la)
+    e -= legs.vel.take(lb)
+    e *= tau
+    e += legs.origin.take(la)
+    e -= legs.origin.take(lb)
     # the relative position is linear between merged breakpoints: closest point to 0
-    x0, y0 = ex[:, :-1], ey[:, :-1]
-    ux, uy = ex[:, 1:] - x0, ey[:, 1:] - y0
+    e0 = e[:, :-1]
+    u = e[:, 1:] - e0
+    x0, y0, ux, uy = e0.real, e0.imag, u.real, u.imag
     uu = ux * ux + uy * uy
-    s = -(x0 * ux + y0 * uy)
+    s = x0 * ux
+    s += y0 * uy
+    np.negative(s, out=s)
     s /= np.maximum(uu, 1e-300)  # uu == 0 only with s == 0
     np.clip(s, 0.0, 1.0, out=s)
-    x0 = x0 + s * ux
-    y0 = y0 + s * uy
-    return (x0 * x0 + y0 * y0).min(axis=1)
+    u *= s
+    u += e0
+    d = u.real * u.real
+    d += u.imag * u.imag
+    return d.min(axis=1)

@@ -46,8 +46,12 @@ def _check(paths: np.ndarray) -> np.ndarray:
 
 
 def _segment_lengths(x: np.ndarray) -> np.ndarray:
-    seg = np.diff(x, axis=2)
-    return np.hypot(seg[..., 0], seg[..., 1])
+    sx = np.diff(x[..., 0], axis=2)
+    sy = np.diff(x[..., 1], axis=2)
+    sx *= sx
+    sy *= sy
+    sx += sy
+    return np.sqrt(sx, out=sx)
 
 
 def length(paths: np.ndarray) -> np.ndarray:
@@ -95,7 +99,7 @@ def smoothness(paths: np.ndarray) -> np.ndarray:
     sx = np.diff(x[..., 0], axis=2)  # (N, R, K-1)
     sy = np.diff(x[..., 1], axis=2)
     scale = float(np.abs(x).max()) if x.size else 0.0
-    good = np.hypot(sx, sy) > 1e-12 * max(scale, 1e-300)
+    good = sx * sx + sy * sy > (1e-12 * max(scale, 1e-150)) ** 2
     if good.all():  # no zero-length segment: turns between consecutive segments
         ux, uy, vx, vy = sx[..., :-1], sy[..., :-1], sx[..., 1:], sy[..., 1:]
         return np.arctan2(np.abs(ux * vy - uy * vx), ux * vx + uy * vy).sum(axis=(1, 2))
@@ -136,8 +140,8 @@ def separation(paths: np.ndarray) -> np.ndarray:
     a, b = x[:, ia], x[:, ib]  # (N, P, K, 2)
     d1 = a[:, :, 1:] - b[:, :, :-1]
     d2 = b[:, :, 1:] - a[:, :, :-1]
-    total = np.hypot(d1[..., 0], d1[..., 1]).sum(axis=(1, 2))
-    total += np.hypot(d2[..., 0], d2[..., 1]).sum(axis=(1, 2))
+    total = np.sqrt(d1[..., 0] ** 2 + d1[..., 1] ** 2).sum(axis=(1, 2))
+    total += np.sqrt(d2[..., 0] ** 2 + d2[..., 1] ** 2).sum(axis=(1, 2))
     with np.errstate(divide="ignore"):
         return 1.0 / total
 

@@ -10,6 +10,12 @@ candidates evaluated through pymoo's evaluator (so ``ask``/``tell`` hands out on
 3. **scout**: up to ``n_scouts`` sources whose trial counter exceeds ``limit`` are abandoned and
    replaced by uniform random points (Eq. 8). The phase is skipped when nothing is abandoned.
 
+After the archive update of a cycle (Pareto mode, ``reseed_after`` not ``None``), every source
+that has failed ``reseed_after`` times in a row is moved onto an archive member drawn with
+probability increasing with its crowding distance (no evaluation: the member's ``X``/``F`` are
+copied), which keeps the colony spread over the whole front instead of collapsing onto a
+small region of it.
+
 Every evaluated candidate is offered to the external Pareto archive (:mod:`pymoo_abc.archive`),
 which is what ``opt``, ``res.X`` and ``res.F`` report. The archive is updated once per cycle,
 with all of the cycle's candidates (halving the pruning work; the onlookers' guides come from the
@@ -34,6 +40,7 @@ from pymoo.util.display.output import Output
 
 from pymoo_abc.archive import ParetoArchive
 from pymoo_abc.budget import max_evaluations
+from pymoo_abc.diversity import guide_probabilities, isolation
 from pymoo_abc.fitness import pareto_fitness, roulette, weighted_fitness
 from pymoo_abc.output import AMOABCOutput
 from pymoo_abc.phi import PhiRule, get_phi
@@ -51,6 +58,7 @@ from pymoo_abc.violation import evaluated_arrays
 _ALGORITHM_KWARGS = frozenset(inspect.signature(Algorithm.__init__).parameters) - {"self", "kwargs"}
 
 EMPLOYED, ONLOOKER, SCOUT = "employed", "onlooker", "scout"
+GUIDES = ("uniform", "crowding")
 
 # operator defaults (stateless; the output is deep-copied by ``Algorithm.setup``)
 FLOAT_RANDOM_SAMPLING = FloatRandomSampling()
@@ -135,12 +143,35 @@ class AMOABC(Algorithm):
         hypervolume (``case2_four`` with 12 waypoints, 8 seeds: 0.70 against 0.86; NSGA-II
         0.61), hence the switch at 100.
     guidance : float
-        ``psi_max``: the pull toward a random archive member (the best source in the weighted
-        mode) is ``psi * (a_j - x_j)`` with ``psi ~ U[0, guidance]``; 0 gives the plain Eq. 6.
-        Default 1.5 (1.0 lost badly on ZDT1/ZDT3; 2.0 won only on bound-optimum problems).
-    on_tie : {"keep", "replace", "random"}
+        ``psi_max``: the pull toward an archive member drawn by ``guide`` (the best source in
+        the weighted mode) is ``psi * (a_j - x_j)`` with ``psi ~ U[0, guidance]``; 0 gives the
+        plain Eq. 6. Default 1.5 (1.0 lost badly on ZDT1/ZDT3; 2.0 won only on bound-optimum
+        problems). With the crowding guides and re-seeding below, 2.0 raised ``case1``'s median
+        hypervolume (8 seeds) from 0.175 to 0.179 but lowered ZDT1/ZDT3 with an interior
+        optimum by 0.006/0.005, so the default stays 1.5.
+    on_tie : {"keep", "replace", "random", "crowding"}
         Greedy selection when parent and candidate are mutually non-dominated (default keep
-        the parent; "replace" lost on ZDT1 with an interior optimum).
+        the parent; "replace" lost on ZDT1 with an interior optimum). ``"crowding"`` takes the
+        candidate when it is farther than the parent from its nearest archive member
+        (normalised objectives); it raised ``case1``'s hypervolume alone (0.147 to 0.159) but
+        lowered it in combination with the defaults below (0.164 against 0.171).
+    guide : {"crowding", "uniform"}
+        How the archive member that pulls a move is drawn (Pareto mode): ``"uniform"``, or
+        with probability proportional to its crowding distance, the boundary points counting
+        twice the largest finite distance (as in MOPSO-CD). Default ``"crowding"``.
+    reseed_after : int or None
+        Failures in a row after which a source is moved, at the end of the cycle, onto an
+        archive member drawn like a crowding guide (Pareto mode; no evaluation; ``None``
+        disables it). Default 8. Because it resets the trial counter, the scout phase fires
+        only if ``limit < reseed_after``. Measured at 10,000 evaluations (``pymoo-abc bench``,
+        detour start): on ``case1`` (2 robots, length + separation) the median hypervolume
+        rose from 0.147 (uniform guides, no re-seeding, 5 seeds; NSGA-II 0.180) to 0.167 with
+        re-seeding alone and 0.170/0.173/0.173 with crowding guides and ``reseed_after``
+        5/8/12 (8 seeds), and the archive went from 33-53 to 89-100 points; ``case2_four``
+        and ``case3`` did not change beyond noise (``case3``: 186.004 for every variant and
+        NSGA-II). ``reseed_after=2`` reached only 0.48 on ZDT1 at 5,000 evaluations and 3 lost
+        0.006-0.01 on ZDT1/ZDT3; with 8 (and crowding guides) ZDT1/ZDT3/DTLZ2 and their
+        interior-optimum variants stayed within 0.001 of the previous defaults (5 seeds).
     repair : {"clip", "random", "reflect"}
         How a coordinate that leaves the bounds is brought back (default clip; "random" was
         equal on the interior-optimum check and worse on ZDT1).
@@ -163,6 +194,8 @@ class AMOABC(Algorithm):
         dim_rate: float | str = "auto",
         guidance: float = 1.5,
         on_tie: str = "keep",
+        guide: str = "crowding",
+        reseed_after: int | None = 8,
         repair: str = "clip",
         output: Output = AMOABC_OUTPUT,
         **kwargs: Any,
@@ -191,6 +224,12 @@ class AMOABC(Algorithm):
         if on_tie not in TIE_POLICIES:
             raise ValueError(f"on_tie: expected one of {TIE_POLICIES}, got {on_tie!r}")
         self.on_tie = on_tie
+        if guide not in GUIDES:
+            raise ValueError(f"guide: expected one of {GUIDES}, got {guide!r}")
+        self.guide = guide
+        self.reseed_after = (
+            None if reseed_after is None else _check_int("reseed_after", reseed_after, 1)
+        )
         if repair not in REPAIRS:
             raise ValueError(f"repair: expected one of {REPAIRS}, got {repair!r}")
         self.repair = repair
@@ -211,6 +250,7 @@ class AMOABC(Algorithm):
         self._asked: tuple[Population, np.ndarray] | None = None  # last infill and its X
         self._pending: list[tuple[Population, np.ndarray, np.ndarray, np.ndarray]] = []
         self._max_evals = math.inf
+        self._guide_p: np.ndarray | None = None  # crowding guide weights, once per cycle
 
     # ------------------------------------------------------------------ hooks
 
@@ -305,8 +345,22 @@ class AMOABC(Algorithm):
             pop = pops[0] if len(pops) == 1 else Population.merge(*pops)
             self.pareto_archive.add(pop, np.vstack(X), np.vstack(F), np.concatenate(CV))
             self._pending = []
+        self._guide_p = None
+        if self.reseed_after is not None and self.weights is None:
+            self._reseed()
         self.phase = EMPLOYED
         return True
+
+    def _reseed(self) -> None:
+        """Move stagnating sources onto archive members drawn by crowding (no evaluation)."""
+        arch = self.pareto_archive
+        stale = np.flatnonzero(self.trials >= self.reseed_after)
+        if len(stale) == 0 or not arch.feasible:
+            return
+        pick = self.random_state.choice(len(arch), size=len(stale), p=self._guide_weights())
+        self.pop[stale] = arch.pop[pick]
+        self._X[stale], self._F[stale], self._CV[stale] = arch.X[pick], arch.F[pick], arch.CV[pick]
+        self.trials[stale] = 0
 
     def _set_optimum(self, **kwargs: Any) -> None:
         self.opt = self.pareto_archive.pop
@@ -346,9 +400,16 @@ class AMOABC(Algorithm):
             over = over[np.argsort(-self.trials[over], kind="stable")[: self.n_scouts]]
         return over
 
+    def _guide_weights(self) -> np.ndarray:
+        if self._guide_p is None or len(self._guide_p) != len(self.pareto_archive):
+            self._guide_p = guide_probabilities(self.pareto_archive.F)
+        return self._guide_p
+
     def _guides(self, n: int) -> np.ndarray:
         if self.weights is None:
             A = self.pareto_archive.X
+            if self.guide == "crowding" and self.pareto_archive.feasible:
+                return A[self.random_state.choice(len(A), size=n, p=self._guide_weights())]
             return A[self.random_state.integers(0, len(A), size=n)]
         best = np.lexsort((self._F[:, 0], self._CV))[0]
         return np.repeat(self._X[best][None, :], n, axis=0)
@@ -371,8 +432,15 @@ class AMOABC(Algorithm):
         return repair_bounds(V, X, self.xl, self.xu, self.repair, rng)
 
     def _greedy(self, parents: np.ndarray, off: Population, X, F, CV) -> None:
+        prefer = None
+        if self.on_tie == "crowding":
+            arch_F = self.pareto_archive.F
+            if self.weights is None and self.pareto_archive.feasible:
+                prefer = isolation(F, arch_F) > isolation(self._F[parents], arch_F)
+            else:
+                prefer = np.zeros(len(parents), dtype=bool)
         take = greedy_replace(
-            self._F[parents], self._CV[parents], F, CV, self.on_tie, self.random_state
+            self._F[parents], self._CV[parents], F, CV, self.on_tie, self.random_state, prefer
         )
         # several onlookers may work on the same source: the last successful one wins, and
         # the trial counter is reset if any of them succeeded, raised by the failures otherwise

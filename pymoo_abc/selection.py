@@ -7,7 +7,10 @@ reduces to "smaller cost".
 
 When neither dominates the other (two feasible, mutually non-dominated solutions) the ``on_tie``
 policy decides: ``"keep"`` (the default) keeps the parent, ``"replace"`` takes the candidate,
-``"random"`` flips a fair coin. The candidate still reaches the external archive in every case.
+``"random"`` flips a fair coin, ``"crowding"`` takes the candidate where the caller's
+``prefer`` says so (the algorithm passes "the candidate is more isolated in the external
+archive than the parent", :func:`pymoo_abc.diversity.isolation`). The candidate still reaches
+the external archive in every case.
 An exact tie (same constraint violation and same objective vector) always takes the candidate,
 as the classic ABC rule "equal or better replaces" does, so the colony can drift on plateaus.
 """
@@ -16,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-TIE_POLICIES = ("keep", "replace", "random")
+TIE_POLICIES = ("keep", "replace", "random", "crowding")
 
 
 def constraint_domination(
@@ -55,6 +58,7 @@ def greedy_replace(
     CV_cand: np.ndarray,
     on_tie: str = "keep",
     random_state: np.random.Generator | None = None,
+    prefer: np.ndarray | None = None,
 ) -> np.ndarray:
     """Which candidates replace their parents.
 
@@ -64,10 +68,12 @@ def greedy_replace(
         Objective vectors (or the scalar cost as one column in the weighted-sum mode).
     CV_parent, CV_cand : ndarray, shape (n,)
         Constraint violations.
-    on_tie : {"keep", "replace", "random"}
+    on_tie : {"keep", "replace", "random", "crowding"}
         Policy when parent and candidate are mutually non-dominated (see the module docstring).
     random_state : numpy.random.Generator, optional
         Needed for ``on_tie="random"``.
+    prefer : ndarray of bool, shape (n,), optional
+        Needed for ``on_tie="crowding"``: where a mutually non-dominated candidate is taken.
 
     Returns
     -------
@@ -87,6 +93,14 @@ def greedy_replace(
     else:
         if on_tie == "replace":
             take_tie = np.ones(len(cand_le), dtype=bool)
+        elif on_tie == "crowding":
+            if prefer is None:
+                raise ValueError("prefer: required by on_tie='crowding'")
+            take_tie = np.ravel(prefer).astype(bool)
+            if len(take_tie) != len(cand_le):
+                raise ValueError(
+                    f"prefer: expected {len(cand_le)} values (one per pair), got {len(take_tie)}"
+                )
         elif random_state is None:
             raise ValueError("random_state: required by on_tie='random'")
         else:

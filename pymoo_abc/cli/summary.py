@@ -30,12 +30,23 @@ def _f(v) -> float:
         return float("nan")
 
 
+#: HVs closer than this, relative to the larger |HV|, are tied (float noise of equal fronts).
+HV_TIE_RTOL = 1e-9
+
+
 def rank_sum(x: np.ndarray, y: np.ndarray) -> float:
-    """Two-sided Wilcoxon rank-sum (Mann-Whitney U) p-value; NaN for fewer than 2 runs each."""
+    """Two-sided Wilcoxon rank-sum (Mann-Whitney U) p-value; NaN for fewer than 2 runs each.
+
+    Values are first rounded to ``HV_TIE_RTOL`` of the largest magnitude, so runs that reach the
+    same front up to float rounding (e.g. every run at the exact shortest paths) are ties.
+    """
     from scipy.stats import mannwhitneyu
 
     if len(x) < 2 or len(y) < 2:
         return float("nan")
+    scale = float(np.max(np.abs(np.concatenate([x, y])))) or 1.0
+    digits = int(round(-math.log10(HV_TIE_RTOL)))
+    x, y = np.round(np.asarray(x) / scale, digits), np.round(np.asarray(y) / scale, digits)
     if np.all(x == x[0]) and np.all(y == y[0]) and x[0] == y[0]:
         return 1.0
     return float(mannwhitneyu(x, y, alternative="two-sided").pvalue)

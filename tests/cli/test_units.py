@@ -133,6 +133,10 @@ def test_rank_sum_and_summary_signs():
     assert rank_sum(hi, lo) < 1e-3
     assert rank_sum(hi, hi) == 1.0
     assert np.isnan(rank_sum(hi[:1], lo))
+    # fronts equal up to float noise (e.g. every run at the exact paths) are ties, not a verdict
+    same = np.full(11, 186.004)
+    assert rank_sum(same, same + rng.normal(0, 1e-9, 11)) == 1.0
+    assert rank_sum(same, same - 1e-3) < 1e-3
     zeros = np.zeros(11)
     data = {"p": {
         "amoabc": {"hv": hi, "igd_plus": zeros * np.nan, "seconds": zeros, "n_eval": zeros},

@@ -233,6 +233,9 @@ def test_infeasible_only_problem_reports_least_infeasible():
         ({"dim_rate": "many"}, "dim_rate"),
         ({"guidance": -1}, "guidance"),
         ({"on_tie": "coin"}, "on_tie"),
+        ({"guide": "best"}, "guide"),
+        ({"reseed_after": 0}, "reseed_after"),
+        ({"reseed_after": 2.5}, "reseed_after"),
         ({"repair": "wrap"}, "repair"),
         ({"sampling": "lhs"}, "sampling"),
     ],
@@ -282,3 +285,51 @@ def test_auto_dim_rate_is_the_fixed_rate_it_names():
     a = minimize(problem, AMOABC(n_sources=6), ("n_eval", 300), seed=4)
     b = minimize(problem, AMOABC(n_sources=6, dim_rate=1 / 120), ("n_eval", 300), seed=4)
     assert np.array_equal(a.F, b.F)
+
+
+# ---------------------------------------------------------------- diversity mechanisms
+
+
+class _Spy(Callback):
+    """Records, after every cycle, the sources' objectives and the archive's objectives."""
+
+    def __init__(self):
+        super().__init__()
+        self.rows = []
+
+    def notify(self, algorithm):
+        self.rows.append((algorithm._F.copy(), algorithm.pareto_archive.F.copy(),
+                          algorithm.trials.copy()))
+
+
+def test_reseeded_sources_sit_on_archive_members():
+    spy = _Spy()
+    algo = AMOABC(n_sources=10, reseed_after=1, guide="crowding")
+    minimize(get_problem("zdt1"), algo, ("n_gen", 15), seed=3, callback=spy)
+    # with reseed_after=1 every source that just failed was moved onto an archive member
+    for F_src, F_arch, trials in spy.rows[1:]:
+        assert np.all(trials == 0)
+        on_archive = (np.abs(F_src[:, None, :] - F_arch[None]).max(axis=2) == 0).any(axis=1)
+        assert on_archive.mean() > 0.5
+
+
+def test_reseeding_spreads_the_colony_on_zdt1():
+    def spread(**kw):
+        spy = _Spy()
+        minimize(get_problem("zdt1"), AMOABC(**kw), ("n_eval", 3000), seed=1, callback=spy)
+        return np.ptp(spy.rows[-1][0][:, 0])
+
+    assert spread(reseed_after=3) > spread(reseed_after=None, guide="uniform")
+
+
+@pytest.mark.parametrize(
+    "kw", [{"on_tie": "crowding"}, {"guide": "uniform", "reseed_after": None}, {"reseed_after": 12}]
+)
+def test_diversity_options_run_reproducibly(kw):
+    a, b = run("zdt1", n_eval=5000, seed=4, **kw), run("zdt1", n_eval=5000, seed=4, **kw)
+    assert np.array_equal(a.F, b.F) and hv(a) > 0.8  # measured 0.83-0.86
+
+
+def test_crowding_tie_break_on_a_constrained_problem():
+    res = run(get_problem("bnh"), n_eval=1500, seed=2, on_tie="crowding")
+    assert np.all(res.CV <= 0) and len(res.F) > 20

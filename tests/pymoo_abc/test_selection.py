@@ -93,3 +93,22 @@ def test_greedy_replace_matches_constraint_domination(on_tie):
     else:
         take_tie = np.full(n, on_tie == "replace")
     assert np.array_equal(got, _reference_take(Fp, CVp, Fc, CVc, take_tie))
+
+
+def test_crowding_policy_uses_prefer_only_on_mutual_non_dominance():
+    Fp, CVp, Fc, CVc, want = arrays()
+    tie = np.zeros(len(CASES), dtype=bool)
+    tie[3] = True
+    everywhere = np.ones(len(CASES), dtype=bool)
+    taken = greedy_replace(Fp, CVp, Fc, CVc, on_tie="crowding", prefer=everywhere)
+    assert taken.tolist() == (want | tie).tolist()
+    nowhere = greedy_replace(Fp, CVp, Fc, CVc, on_tie="crowding", prefer=~everywhere)
+    assert nowhere.tolist() == want.tolist()
+
+
+def test_crowding_policy_needs_prefer_of_the_right_length():
+    Fp, CVp, Fc, CVc, _ = arrays()
+    with pytest.raises(ValueError, match="prefer"):
+        greedy_replace(Fp, CVp, Fc, CVc, on_tie="crowding")
+    with pytest.raises(ValueError, match="prefer"):
+        greedy_replace(Fp, CVp, Fc, CVc, on_tie="crowding", prefer=np.ones(2, dtype=bool))

@@ -1,0 +1,92 @@
+"""Archive-based diversity measures used to spread the colony along the front (vectorised).
+
+* :func:`crowding_distance` — NSGA-II's crowding distance of a set (normalised objectives,
+  boundary points ``inf``); the crowding-weighted guide choice of MOPSO-CD
+  (:func:`guide_probabilities`) draws isolated archive members more often.
+* :func:`isolation` — the distance of each query point to its nearest archive member (other than
+  an exact copy of itself), in objective space normalised by the archive's ranges; the
+  ``on_tie="crowding"`` greedy selection prefers the more isolated of two mutually non-dominated
+  solutions.
+
+Neither function modifies its input (unlike pymoo's compiled crowding measures); constant
+objectives and ties at the maxima are handled (a zero range counts as 1).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def _ranges(F: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    lo, hi = F.min(axis=0), F.max(axis=0)
+    span = hi - lo
+    return lo, np.where(span > 0, span, 1.0)
+
+
+def crowding_distance(F: np.ndarray) -> np.ndarray:
+    """NSGA-II crowding distance of each row of ``F`` (``inf`` at each objective's extremes).
+
+    Parameters
+    ----------
+    F : ndarray, shape (n, n_obj)
+        Objective vectors (not modified).
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        Sum over the objectives of the normalised gap between each point's two neighbours;
+        with ``n <= 2`` every point is a boundary point (``inf``).
+    """
+    F = np.atleast_2d(np.asarray(F, dtype=float))
+    n, m = F.shape
+    if n <= 2:
+        return np.full(n, np.inf)
+    _, span = _ranges(F)
+    order = np.argsort(F, axis=0, kind="stable")
+    S = np.take_along_axis(F, order, axis=0) / span
+    gap = np.full((n, m), np.inf)
+    gap[1:-1] = S[2:] - S[:-2]
+    cd = np.zeros((n, m))
+    np.put_along_axis(cd, order, gap, axis=0)
+    return cd.sum(axis=1)
+
+
+def guide_probabilities(F: np.ndarray) -> np.ndarray:
+    """Selection probabilities of archive members as guides, proportional to crowding distance.
+
+    Boundary points (``inf``) count as twice the largest finite distance; if no distance is
+    finite and positive (two or fewer points, or all equal) the choice is uniform.
+    """
+    cd = crowding_distance(F)
+    finite = np.isfinite(cd)
+    top = cd[finite].max() if finite.any() else 0.0
+    if not top > 0:
+        return np.full(len(cd), 1.0 / len(cd))
+    w = np.where(finite, cd, 2.0 * top)
+    return w / w.sum()
+
+
+def isolation(Q: np.ndarray, F: np.ndarray) -> np.ndarray:
+    """Distance of each query row ``Q[r]`` to its nearest row of ``F`` other than an exact copy.
+
+    Parameters
+    ----------
+    Q : ndarray, shape (n, n_obj)
+        Query points (e.g. parents or candidates).
+    F : ndarray, shape (n_archive, n_obj)
+        The archive's objective vectors; they define the normalisation.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        Euclidean nearest-neighbour distance in normalised objective space (``inf`` when the
+        archive holds nothing but copies of the query point).
+    """
+    Q, F = np.atleast_2d(np.asarray(Q, dtype=float)), np.atleast_2d(np.asarray(F, dtype=float))
+    lo, span = _ranges(F)
+    Qn, Fn = (Q - lo) / span, (F - lo) / span
+    d2 = np.zeros((len(Qn), len(Fn)))
+    for k in range(Qn.shape[1]):
+        d2 += (Qn[:, k, None] - Fn[None, :, k]) ** 2
+    d2[d2 == 0] = np.inf
+    return np.sqrt(d2.min(axis=1))
