@@ -120,11 +120,13 @@ class _Segments:
         self.hi_y = np.maximum(p[:, 1], q[:, 1]) + eps
 
 
-def _params(rows: np.ndarray, *points: tuple[np.ndarray, np.ndarray]) -> list[np.ndarray]:
-    """Parameters ``t`` of the projections of points ``(vx, vy)`` onto the lines of ``rows``
-    (rows of :attr:`_Segments.table`)."""
+def _params(rows: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Parameters ``t`` of the projections of both end points of edges ``ends`` (rows ``(ax, ay,
+    bx, by)``) onto the lines of segments ``rows`` (rows of :attr:`_Segments.table`)."""
     px, py, dx, dy, inv = rows[:, 0], rows[:, 1], rows[:, 2], rows[:, 3], rows[:, 4]
-    return [((vx - px) * dx + (vy - py) * dy) * inv for vx, vy in points]
+    ta = ((ends[:, 0] - px) * dx + (ends[:, 1] - py) * dy) * inv
+    tb = ((ends[:, 2] - px) * dx + (ends[:, 3] - py) * dy) * inv
+    return ta, tb
 
 
 def _segment_meets_box(seg: _Segments, s: np.ndarray, box: np.ndarray, eps: float) -> np.ndarray:
@@ -156,7 +158,14 @@ def _pairs_length(
     found_r: list[np.ndarray | None] = []
     overlap = np.zeros(n_seg)
     any_on = False
+    # edge table: row g = (x, y) of flat vertex g and of vertex g + 1 (one take per edge set)
     pvx, pvy = pe.vx.ravel(), pe.vy.ravel()
+    ends = np.empty((len(pvx), 4))
+    ends[:, 0] = pvx
+    ends[:, 1] = pvy
+    ends[:-1, 2] = pvx[1:]
+    ends[:-1, 3] = pvy[1:]
+    ends[-1, 2:] = ends[-1, :2]
     for k0 in range(0, len(sp), per):
         s = sp[k0 : k0 + per]
         r = rp[k0 : k0 + per]
@@ -184,11 +193,7 @@ def _pairs_length(
                 ic = col // (width - 1)
                 gv = r.take(ic) * width + (col - ic * (width - 1))  # vertex index in pe.vx
                 sc = s.take(ic)
-                ta, tb = _params(
-                    rows.take(ic, axis=0),
-                    (pvx.take(gv), pvy.take(gv)),
-                    (pvx.take(gv + 1), pvy.take(gv + 1)),
-                )
+                ta, tb = _params(rows.take(ic, axis=0), ends.take(gv, axis=0))
                 ov = np.clip(np.maximum(ta, tb), 0, 1) - np.clip(np.minimum(ta, tb), 0, 1)
                 overlap += np.bincount(sc, weights=ov, minlength=n_seg)
         else:
@@ -202,11 +207,7 @@ def _pairs_length(
         cf = c.ravel()
         ca = cf.take(va)
         cb = cf.take(va + 1)
-        ta, tb = _params(
-            rows.take(i, axis=0),
-            (pvx.take(gv), pvy.take(gv)),
-            (pvx.take(gv + 1), pvy.take(gv + 1)),
-        )
+        ta, tb = _params(rows.take(i, axis=0), ends.take(gv, axis=0))
         with np.errstate(divide="ignore", invalid="ignore"):
             t = (ca * tb - cb * ta) / (ca - cb)
         if chunk_on:  # snap on-line vertices: use their own parameter

@@ -63,6 +63,7 @@ __all__ = ["PreparedEdges", "interior_length", "min_sync_distance", "prepare_edg
 #: Element budget per block of (individual, pair) rows times merged breakpoints in
 #: :func:`min_sync_distance` (keeps the temporaries cache-sized and memory bounded).
 _DBLOCK = 1 << 15
+_ONE = np.uint64(1)
 
 
 def interior_length(p: np.ndarray, q: np.ndarray, edges: np.ndarray | PreparedEdges) -> np.ndarray:
@@ -156,8 +157,11 @@ def min_sync_distance(paths: np.ndarray) -> np.ndarray:
 
 @functools.lru_cache(maxsize=16)
 def _pairs(n_rob: int) -> tuple[np.ndarray, np.ndarray]:
-    """``np.triu_indices(n_rob, 1)``, cached (it costs more than the rest for small inputs)."""
-    return np.triu_indices(n_rob, 1)
+    """``np.triu_indices(n_rob, 1)``, cached and read-only (it is slow for what it does)."""
+    ia, ib = np.triu_indices(n_rob, 1)
+    ia.flags.writeable = False
+    ib.flags.writeable = False
+    return ia, ib
 
 
 class _Legs:
@@ -165,7 +169,9 @@ class _Legs:
 
     Leg ``K - 1`` of each robot is the wait at its target (velocity 0), so a robot's leg at a
     time is "its breakpoints passed - 1".  On leg ``l`` the position at time ``t`` is
-    ``start[l] + (t - t0[l]) * vel[l]``, stored as ``origin[l] + t * vel[l]``.
+    ``start[l] + (t - t0[l]) * vel[l]``, stored as ``origin[l] + t * vel[l]``.  ``key_a`` /
+    ``key_b`` (``(N * R, K)`` uint64) are the breakpoint times as sort keys for a pair's first
+    / second robot.
     """
 
     def __init__(self, x, seg, seg_len, times) -> None:
@@ -182,20 +188,27 @@ class _Legs:
         origin.imag = x[..., 1]
         origin -= times * vel
         self.origin = origin.ravel()
+        # times >= 0 (never -0.0): their IEEE bit patterns sort like the values; shifted left
+        # by one, the free low bit tells a pair's robot a (0) from robot b (1)
+        key = times.reshape(n * n_rob, k).view(np.uint64) << _ONE
+        self.key_a = key
+        self.key_b = key | _ONE
 
 
 def _pair_min(legs: _Legs, ra: np.ndarray, rb: np.ndarray) -> np.ndarray:
     """Squared minimum distance of robot pairs ``(ra[j], rb[j])`` (flat robot indices)."""
     k = legs.k
     width = 2 * k
-    idx = np.empty((len(ra), width), dtype=np.intp)
-    steps = np.arange(k)
-    np.add((ra * k)[:, None], steps, out=idx[:, :k])
-    np.add((rb * k)[:, None], steps, out=idx[:, k:])
-    both = legs.t0.take(idx)
-    order = np.argsort(both, axis=1, kind="stable")  # merged breakpoints; a's first on ties
-    tau = np.take_along_axis(both, order, axis=1)
-    passed_a = np.cumsum(order < k, axis=1)  # >= 1: a's breakpoint 0 comes first
+    # merged breakpoints of each pair: sort keys that carry which robot a time belongs to
+    # (a's first on ties), see :class:`_Legs`
+    key = np.empty((len(ra), width), dtype=np.uint64)
+    legs.key_a.take(ra, axis=0, out=key[:, :k], mode="clip")
+    legs.key_b.take(rb, axis=0, out=key[:, k:], mode="clip")
+    key.sort(axis=1, kind="stable")  # two sorted runs: a linear merge
+    from_a = (key & _ONE) == 0
+    key >>= _ONE
+    tau = key.view(np.float64)
+    passed_a = np.cumsum(from_a, axis=1)  # >= 1: a's breakpoint 0 comes first
     lb = np.arange(width) - passed_a
     np.maximum(lb, 0, out=lb)
     lb += (rb * k)[:, None]

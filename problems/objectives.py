@@ -35,7 +35,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-__all__ = ["OBJECTIVES", "length", "makespan", "separation", "smoothness"]
+__all__ = ["OBJECTIVES", "evaluate", "length", "makespan", "separation", "smoothness"]
 
 
 def _check(paths: np.ndarray) -> np.ndarray:
@@ -45,13 +45,22 @@ def _check(paths: np.ndarray) -> np.ndarray:
     return x
 
 
-def _segment_lengths(x: np.ndarray) -> np.ndarray:
-    sx = np.diff(x[..., 0], axis=2)
-    sy = np.diff(x[..., 1], axis=2)
-    sx *= sx
-    sy *= sy
-    sx += sy
-    return np.sqrt(sx, out=sx)
+class _Segments:
+    """Segment components of polylines ``x`` (N, R, K, 2), computed once and shared."""
+
+    def __init__(self, x: np.ndarray) -> None:
+        self.x = x
+        self.sx = x[:, :, 1:, 0] - x[:, :, :-1, 0]  # (N, R, K-1)
+        self.sy = x[:, :, 1:, 1] - x[:, :, :-1, 1]
+        self.dd = self.sx * self.sx + self.sy * self.sy
+        self._robot_lengths: np.ndarray | None = None
+
+    @property
+    def robot_lengths(self) -> np.ndarray:
+        """Path length of every robot, shape (N, R)."""
+        if self._robot_lengths is None:
+            self._robot_lengths = np.sqrt(self.dd).sum(axis=2)
+        return self._robot_lengths
 
 
 def length(paths: np.ndarray) -> np.ndarray:
@@ -65,7 +74,7 @@ def length(paths: np.ndarray) -> np.ndarray:
     -------
     ndarray, shape (N,)
     """
-    return _segment_lengths(_check(paths)).sum(axis=(1, 2))
+    return _length(_Segments(_check(paths)))
 
 
 def makespan(paths: np.ndarray) -> np.ndarray:
@@ -79,7 +88,7 @@ def makespan(paths: np.ndarray) -> np.ndarray:
     -------
     ndarray, shape (N,)
     """
-    return _segment_lengths(_check(paths)).sum(axis=2).max(axis=1)
+    return _makespan(_Segments(_check(paths)))
 
 
 def smoothness(paths: np.ndarray) -> np.ndarray:
@@ -95,11 +104,21 @@ def smoothness(paths: np.ndarray) -> np.ndarray:
         Zero-length segments are skipped; a robot with fewer than two non-degenerate
         segments contributes 0.
     """
-    x = _check(paths)
-    sx = np.diff(x[..., 0], axis=2)  # (N, R, K-1)
-    sy = np.diff(x[..., 1], axis=2)
+    return _smoothness(_Segments(_check(paths)))
+
+
+def _length(seg: _Segments) -> np.ndarray:
+    return seg.robot_lengths.sum(axis=1)
+
+
+def _makespan(seg: _Segments) -> np.ndarray:
+    return seg.robot_lengths.max(axis=1)
+
+
+def _smoothness(seg: _Segments) -> np.ndarray:
+    x, sx, sy = seg.x, seg.sx, seg.sy
     scale = float(np.abs(x).max()) if x.size else 0.0
-    good = sx * sx + sy * sy > (1e-12 * max(scale, 1e-150)) ** 2
+    good = seg.dd > (1e-12 * max(scale, 1e-150)) ** 2
     if good.all():  # no zero-length segment: turns between consecutive segments
         ux, uy, vx, vy = sx[..., :-1], sy[..., :-1], sx[..., 1:], sy[..., 1:]
         return np.arctan2(np.abs(ux * vy - uy * vx), ux * vx + uy * vy).sum(axis=(1, 2))
@@ -116,6 +135,37 @@ def smoothness(paths: np.ndarray) -> np.ndarray:
     uy = sy.ravel().take(flat)
     angle = np.arctan2(np.abs(ux * sy - uy * sx), ux * sx + uy * sy)
     return np.where(use, angle, 0.0).sum(axis=(1, 2))
+
+
+def evaluate(paths: np.ndarray, names: tuple[str, ...] | list[str]) -> np.ndarray:
+    """Several objectives at once, sharing the segment computations.
+
+    Parameters
+    ----------
+    paths : array_like, shape (N, R, K, 2)
+    names : sequence of str
+        Keys of :data:`OBJECTIVES`.
+
+    Returns
+    -------
+    ndarray, shape (N, len(names))
+        Column ``j`` equals ``OBJECTIVES[names[j]](paths)``.
+
+    Raises
+    ------
+    ValueError
+        On a bad shape or an unknown name.
+    """
+    x = _check(paths)
+    unknown = [n for n in names if n not in OBJECTIVES]
+    if unknown:
+        raise ValueError(f"unknown objective(s) {unknown}; choose from {sorted(OBJECTIVES)}")
+    seg = _Segments(x)
+    shared = {"length": _length, "makespan": _makespan, "smoothness": _smoothness}
+    out = np.empty((len(x), len(names)))
+    for j, name in enumerate(names):
+        out[:, j] = shared[name](seg) if name in shared else OBJECTIVES[name](x)
+    return out
 
 
 def separation(paths: np.ndarray) -> np.ndarray:

@@ -25,6 +25,7 @@ from pymoo.core.problem import Problem
 from .arena import Arena
 from .geometry import interior_length, min_sync_distance, prepare_edges
 from .objectives import OBJECTIVES
+from .objectives import evaluate as _objectives
 
 __all__ = ["MultiRobotPathProblem"]
 
@@ -194,7 +195,7 @@ class MultiRobotPathProblem(Problem):
 
     def _evaluate(self, x: np.ndarray, out: dict[str, Any], *args: Any, **kwargs: Any) -> None:
         paths = self.decode(x)
-        out["F"] = np.column_stack([OBJECTIVES[name](paths) for name in self.objectives])
+        out["F"] = _objectives(paths, self.objectives)
         out["G"] = self.constraints(paths)
 
     # --- reference ----------------------------------------------------------------------------

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from problems.objectives import OBJECTIVES, length, makespan, separation, smoothness
+from problems.objectives import OBJECTIVES, evaluate, length, makespan, separation, smoothness
 
 # robot 0: (0,0) -> (3,0) -> (3,4): length 7, one right-angle turn
 # robot 1: (0,1) -> (1,1) -> (1,1) -> (2,1): length 2, straight with a zero-length segment
@@ -73,3 +73,16 @@ def test_names_and_bad_shape():
     assert set(OBJECTIVES) == {"length", "smoothness", "separation", "makespan"}
     with pytest.raises(ValueError, match="paths must have shape"):
         length(np.zeros((2, 3, 2)))
+
+
+def test_evaluate_shares_work_but_matches_each_function():
+    rng = np.random.default_rng(1)
+    paths = rng.uniform(0, 10, (5, 3, 6, 2))
+    paths[:, 1, 3] = paths[:, 1, 2]  # a zero-length segment takes the skipping branch
+    names = ("makespan", "smoothness", "separation", "length")
+    got = evaluate(paths, names)
+    assert got.shape == (5, 4)
+    for j, name in enumerate(names):
+        np.testing.assert_array_equal(got[:, j], OBJECTIVES[name](paths), err_msg=name)
+    with pytest.raises(ValueError, match="unknown objective"):
+        evaluate(paths, ("length", "speed"))
