@@ -162,7 +162,7 @@ class AMOABC(Algorithm):
     reseed_after : int or None
         Failures in a row after which a source is moved, at the end of the cycle, onto an
         archive member drawn like a crowding guide (Pareto mode; no evaluation; ``None``
-        disables it). Default 8. Because it resets the trial counter, the scout phase fires
+        disables it). Default 20. Because it resets the trial counter, the scout phase fires
         only if ``limit < reseed_after``. Measured at 10,000 evaluations (``pymoo-abc bench``,
         detour start): on ``case1`` (2 robots, length + separation) the median hypervolume
         rose from 0.147 (uniform guides, no re-seeding, 5 seeds; NSGA-II 0.180) to 0.167 with
@@ -172,6 +172,11 @@ class AMOABC(Algorithm):
         NSGA-II). ``reseed_after=2`` reached only 0.48 on ZDT1 at 5,000 evaluations and 3 lost
         0.006-0.01 on ZDT1/ZDT3; with 8 (and crowding guides) ZDT1/ZDT3/DTLZ2 and their
         interior-optimum variants stayed within 0.001 of the previous defaults (5 seeds).
+        Re-seeding costs the multimodal ZDT4 its decision-space spread: median HV over 11
+        seeds 0.000 / 0.001 / 0.199 / 0.206 / 0.297 with ``reseed_after`` 8 / 12 / 20 / 30 /
+        ``None`` (NSGA-II 0.193), against ``case1`` 0.172 / - / 0.167 / - / 0.151 and
+        ``case2_four`` 317.2 / - / 315.1 / - / 315.1; ZDT1/ZDT3/DTLZ2 are equal for 8 and 20.
+        20 is the compromise.
     repair : {"clip", "random", "reflect"}
         How a coordinate that leaves the bounds is brought back (default clip; "random" was
         equal on the interior-optimum check and worse on ZDT1).
@@ -195,7 +200,7 @@ class AMOABC(Algorithm):
         guidance: float = 1.5,
         on_tie: str = "keep",
         guide: str = "crowding",
-        reseed_after: int | None = 8,
+        reseed_after: int | None = 20,
         repair: str = "clip",
         output: Output = AMOABC_OUTPUT,
         **kwargs: Any,
