@@ -118,5 +118,5 @@ html_theme_options = {
     "fixed_sidebar": True,
     "show_relbars": True,
 }
-html_static_path: list[str] = []
+html_static_path: list[str] = ["_static"]
 html_title = f"pymoo-abc {release}"

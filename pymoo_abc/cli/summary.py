@@ -30,7 +30,7 @@ def _f(v) -> float:
         return float("nan")
 
 
-#: HVs closer than this, relative to the larger |HV|, are tied (float noise of equal fronts).
+#: HVs closer than this, relative to the larger absolute HV, are tied (float noise of equal fronts).
 HV_TIE_RTOL = 1e-9
 
 
