@@ -114,6 +114,12 @@ def best_of(problem, outcomes: list[Outcome]) -> dict:
     return out
 
 
+def _shortest(results: dict, keys) -> dict | None:
+    """The feasible result with the shortest total length among ``keys``, or None."""
+    cands = [results[k] for k in keys if "lengths" in results.get(k, {})]
+    return min(cands, key=lambda c: c["total"]) if cands else None
+
+
 def _f(v, d=3) -> str:
     if v is None or (isinstance(v, float) and not np.isfinite(v)):
         return "—"
@@ -144,12 +150,8 @@ def arena_section(arena: str, problem, exact: np.ndarray, exact0: np.ndarray, re
         for r in range(R):
             ours = []
             for s in SETS[:2]:
-                cands = [res[s][k] for k in keys if "lengths" in res[s].get(k, {})]
-                if not cands:
-                    ours.append("none feasible")
-                    continue
-                b = min(cands, key=lambda c: c["total"])
-                ours.append(_f(b["lengths"][r]))
+                b = _shortest(res[s], keys)
+                ours.append(_f(b["lengths"][r]) if b else "none feasible")
             label = rule if rule != "any" else "(not stated)"
             lines.append(
                 f"| {label} | {mode if rule != 'any' else 'best of all'} | {r + 1} | "
@@ -177,8 +179,7 @@ def arena_section(arena: str, problem, exact: np.ndarray, exact0: np.ndarray, re
             for r in range(R):
                 ours = []
                 for s in SETS[:2]:
-                    cands = [res[s][k] for k in keys if "lengths" in res[s].get(k, {})]
-                    b = min(cands, key=lambda c: c["total"]) if cands else None
+                    b = _shortest(res[s], keys)
                     ours.append(_f(b["smoothness_deg"][r], 1) if b else "none feasible")
                 label = rule if rule != "any" else "(not stated)"
                 lines.append(
