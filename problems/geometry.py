@@ -39,31 +39,41 @@ densely over the ring's vertices: linear in segments x edges in the worst case, 
 segments x (edges of the rings each segment actually approaches).  Everything runs in chunks
 of a few thousand elements, so memory stays bounded and the temporaries stay in cache.
 
-How :func:`min_sync_distance` works
------------------------------------
-For every robot pair (all pairs: cost ``O(R^2 K)`` per individual), the two robots'
-breakpoint times are merged (a stable sort of ``2K`` values); on each merged interval both
-move linearly, so their difference ``e(t)`` is linear and ``min |e|`` over the interval is
-the distance from the origin to a segment (closed form, clamped projection).  A robot past
-its last point waits there (velocity 0), so a robot crossing another's target after its
-arrival is seen.
+Robot pairs (:func:`min_sync_distance`, :func:`separation_shortfall`, :func:`close_pairs`)
+-----------------------------------------------------------------------------------------------
+Robots follow timed trajectories (:mod:`problems.trajectory`): untimed polylines are travelled
+at unit speed from ``t = 0``; with ``times`` each robot may also wait. The exact closest approach
+of a pair merges the two robots' breakpoint times; on each merged interval both move linearly,
+so their difference is linear and its minimum norm has a closed form. A robot past its last
+point waits there, so a robot crossing another's target after its arrival is seen.
+:func:`min_sync_distance` does this for all pairs (``O(R^2 M)`` per individual).
+:func:`separation_shortfall` and :func:`close_pairs` only need the pairs closer than
+``min_separation``: a space-time broad phase (boxes per time window, sort-and-sweep, see
+:mod:`problems._pairs`) finds the pairs that can come that close, and only those are computed
+exactly, so robots that stay apart cost almost nothing.
 """
 
 from __future__ import annotations
 
 import functools
+from typing import NamedTuple
 
 import numpy as np
 
 from ._edges import PreparedEdges, prepare_edges
 from ._interior import interior_length as _interior_length
+from ._pairs import Legs, candidate_pairs, pair_closest
+from .trajectory import arc_lengths
 
-__all__ = ["PreparedEdges", "interior_length", "min_sync_distance", "prepare_edges"]
-
-#: Element budget per block of (individual, pair) rows times merged breakpoints in
-#: :func:`min_sync_distance` (keeps the temporaries cache-sized and memory bounded).
-_DBLOCK = 1 << 15
-_ONE = np.uint64(1)
+__all__ = [
+    "ClosePairs",
+    "PreparedEdges",
+    "close_pairs",
+    "interior_length",
+    "min_sync_distance",
+    "prepare_edges",
+    "separation_shortfall",
+]
 
 
 def interior_length(p: np.ndarray, q: np.ndarray, edges: np.ndarray | PreparedEdges) -> np.ndarray:
@@ -102,19 +112,42 @@ def interior_length(p: np.ndarray, q: np.ndarray, edges: np.ndarray | PreparedEd
     return _interior_length(p, q, edges)
 
 
-def min_sync_distance(paths: np.ndarray) -> np.ndarray:
-    """Exact minimum centre distance between robots moving synchronously.
+def _flat(paths: np.ndarray, times: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+    """Validated flat trajectories ``times (N * R, M)``, ``points (N * R, M, 2)``."""
+    x = np.asarray(paths, dtype=float)
+    if x.ndim != 4 or x.shape[-1] != 2 or x.shape[2] < 1:
+        raise ValueError(f"paths must have shape (N, R, K, 2) with K >= 1, got {x.shape}")
+    if not np.isfinite(x).all():
+        raise ValueError("paths contain NaN or inf")
+    if times is None:
+        if x.shape[2] == 1:
+            x = np.concatenate([x, x], axis=2)
+        t = arc_lengths(x)
+    else:
+        t = np.asarray(times, dtype=float)
+        if t.shape != x.shape[:3]:
+            raise ValueError(f"times must have shape {x.shape[:3]} (paths without the last axis)")
+        if not np.isfinite(t).all():
+            raise ValueError("times contain NaN or inf")
+        if t.shape[2] and (np.any(t[..., 0] != 0) or np.any(np.diff(t, axis=2) < 0)):
+            raise ValueError("times must start at 0 and be non-decreasing along each trajectory")
+        if x.shape[2] == 1:
+            x, t = np.concatenate([x, x], axis=2), np.concatenate([t, t], axis=2)
+    n, r, m = t.shape
+    return t.reshape(n * r, m), x.reshape(n * r, m, 2)
 
-    Every robot starts at ``t = 0`` at its first point, moves at unit speed along its
-    polyline and waits at its last point after arrival.  Between consecutive breakpoints (the
-    arrival times at vertices of either robot of a pair) both move linearly, so their
-    difference is linear in time and its minimum norm has a closed form.
+
+def min_sync_distance(paths: np.ndarray, times: np.ndarray | None = None) -> np.ndarray:
+    """Exact minimum centre distance between robots moving along timed trajectories.
 
     Parameters
     ----------
     paths : array_like, shape (N, R, K, 2)
-        ``N`` individuals, ``R`` robots, ``K >= 1`` points each.  Zero-length segments are
-        allowed (the robot simply passes that vertex without waiting).
+        ``N`` individuals, ``R`` robots, ``K >= 1`` points each.
+    times : array_like, shape (N, R, K), optional
+        Time of each point (from 0, non-decreasing, e.g. from
+        :func:`problems.trajectory.schedule`); by default the robots leave together at
+        ``t = 0`` and move at unit speed. Zero-length segments and waits are allowed.
 
     Returns
     -------
@@ -124,35 +157,106 @@ def min_sync_distance(paths: np.ndarray) -> np.ndarray:
     Raises
     ------
     ValueError
-        If ``paths`` is not 4-D with a last axis of 2, or holds NaN or inf.
+        On a bad shape, NaN or inf, or times that do not start at 0 or decrease.
+
+    Examples
+    --------
+    >>> paths = np.array([[[(0.0, 0.0), (4.0, 0.0)], [(4.0, 0.0), (0.0, 0.0)]]])
+    >>> min_sync_distance(paths)
+    array([0.])
+    >>> min_sync_distance(paths[:, :, ::-1])  # both robots at each other's start
+    array([0.])
     """
-    x = np.asarray(paths, dtype=float)
-    if x.ndim != 4 or x.shape[-1] != 2 or x.shape[2] < 1:
-        raise ValueError(f"paths must have shape (N, R, K, 2) with K >= 1, got {x.shape}")
-    if not np.isfinite(x).all():
-        raise ValueError("paths contain NaN or inf")
-    n, n_rob, k = x.shape[:3]
+    n, n_rob = np.shape(paths)[:2] if np.ndim(paths) == 4 else (0, 0)
+    t, x = _flat(paths, times)
     if n_rob < 2 or n == 0:
         return np.full(n, np.inf)
-    if k == 1:
-        x = np.concatenate([x, x], axis=2)
-        k = 2
-    seg = np.diff(x, axis=2)  # (N, R, K-1, 2)
-    seg_len = np.sqrt(seg[..., 0] ** 2 + seg[..., 1] ** 2)
-    times = np.zeros((n, n_rob, k))
-    np.cumsum(seg_len, axis=2, out=times[:, :, 1:])
-    legs = _Legs(x, seg, seg_len, times)
     ia, ib = _pairs(n_rob)
-    n_pair = len(ia)
     base = np.arange(n)[:, None] * n_rob
-    ra = (base + ia).ravel()  # flat robot indices of every (individual, pair) row
-    rb = (base + ib).ravel()
-    # rows processed in blocks of bounded size (cache-sized temporaries)
-    per = max(1, _DBLOCK // (2 * k))
-    best = np.empty(n * n_pair)
-    for r0 in range(0, n * n_pair, per):
-        best[r0 : r0 + per] = _pair_min(legs, ra[r0 : r0 + per], rb[r0 : r0 + per])
-    return np.sqrt(best.reshape(n, n_pair).min(axis=1))
+    d, _ = pair_closest(Legs(t, x), (base + ia).ravel(), (base + ib).ravel())
+    return d.reshape(n, len(ia)).min(axis=1)
+
+
+class ClosePairs(NamedTuple):
+    """Robot pairs closer than a separation: one entry per (individual, pair), ``a < b``."""
+
+    individual: np.ndarray
+    a: np.ndarray
+    b: np.ndarray
+    distance: np.ndarray
+    time: np.ndarray
+
+
+def close_pairs(
+    paths: np.ndarray, min_separation: float, times: np.ndarray | None = None
+) -> ClosePairs:
+    """Every robot pair whose closest approach is below ``min_separation``.
+
+    Parameters
+    ----------
+    paths, times
+        As for :func:`min_sync_distance`.
+    min_separation : float
+        Wanted centre distance, ``>= 0``.
+
+    Returns
+    -------
+    ClosePairs
+        Integer arrays ``individual``, ``a``, ``b`` and float arrays ``distance`` (the exact
+        closest approach) and ``time`` (when it happens), sorted by individual, then pair.
+
+    Examples
+    --------
+    >>> paths = np.array([[[(0.0, 0.0), (4.0, 0.0)], [(4.0, 0.0), (0.0, 0.0)]]])
+    >>> close_pairs(paths, 0.5).time
+    array([2.])
+    """
+    sep = float(min_separation)
+    if not np.isfinite(sep) or sep < 0:
+        raise ValueError(f"min_separation must be finite and >= 0, got {min_separation!r}")
+    n, n_rob = np.shape(paths)[:2] if np.ndim(paths) == 4 else (0, 0)
+    t, x = _flat(paths, times)
+    ra, rb = candidate_pairs(t, x, max(n_rob, 1), sep) if sep > 0 else (np.zeros(0, int),) * 2
+    d, tm = pair_closest(Legs(t, x), ra, rb) if len(ra) else (np.zeros(0), np.zeros(0))
+    close = d < sep
+    ra, rb = ra[close], rb[close]
+    return ClosePairs(ra // n_rob, ra % n_rob, rb % n_rob, d[close], tm[close])
+
+
+def separation_shortfall(
+    paths: np.ndarray, min_separation: float, times: np.ndarray | None = None
+) -> np.ndarray:
+    """Per robot, the summed shortfall ``sum_j max(0, min_separation - d(i, j))``.
+
+    Every conflict counts: resolving one pair lowers the two robots' entries by its
+    shortfall, whatever the other pairs do.
+
+    Parameters
+    ----------
+    paths, times
+        As for :func:`min_sync_distance`.
+    min_separation : float
+        Wanted centre distance, ``>= 0``.
+
+    Returns
+    -------
+    ndarray, shape (N, R)
+        0 for a robot clear of all others.
+
+    Examples
+    --------
+    >>> paths = np.array([[[(0.0, 0.0), (4.0, 0.0)], [(4.0, 0.0), (0.0, 0.0)],
+    ...                    [(0.0, 5.0), (4.0, 5.0)]]])
+    >>> separation_shortfall(paths, 0.5)
+    array([[0.5, 0.5, 0. ]])
+    """
+    n, n_rob = np.shape(paths)[:2] if np.ndim(paths) == 4 else (0, 0)
+    pairs = close_pairs(paths, min_separation, times)
+    out = np.zeros(n * n_rob)
+    gap = float(min_separation) - pairs.distance
+    np.add.at(out, pairs.individual * n_rob + pairs.a, gap)
+    np.add.at(out, pairs.individual * n_rob + pairs.b, gap)
+    return out.reshape(n, n_rob)
 
 
 @functools.lru_cache(maxsize=16)
@@ -162,76 +266,3 @@ def _pairs(n_rob: int) -> tuple[np.ndarray, np.ndarray]:
     ia.flags.writeable = False
     ib.flags.writeable = False
     return ia, ib
-
-
-class _Legs:
-    """Flat per-leg tables of every robot's legs, as complex numbers ``x + iy``.
-
-    Leg ``K - 1`` of each robot is the wait at its target (velocity 0), so a robot's leg at a
-    time is "its breakpoints passed - 1".  On leg ``l`` the position at time ``t`` is
-    ``start[l] + (t - t0[l]) * vel[l]``, stored as ``origin[l] + t * vel[l]``.  ``key_a`` /
-    ``key_b`` (``(N * R, K)`` uint64) are the breakpoint times as sort keys for a pair's first
-    / second robot.
-    """
-
-    def __init__(self, x, seg, seg_len, times) -> None:
-        n, n_rob, k = times.shape
-        vel = np.zeros((n, n_rob, k), dtype=complex)
-        inv = 1.0 / np.where(seg_len > 0, seg_len, 1.0)  # velocity 0 on 0-length segments
-        vel.real[:, :, :-1] = seg[..., 0] * inv
-        vel.imag[:, :, :-1] = seg[..., 1] * inv
-        self.k = k
-        self.t0 = times.ravel()
-        self.vel = vel.ravel()
-        origin = np.empty((n, n_rob, k), dtype=complex)
-        origin.real = x[..., 0]
-        origin.imag = x[..., 1]
-        origin -= times * vel
-        self.origin = origin.ravel()
-        # times >= 0 (never -0.0): their IEEE bit patterns sort like the values; shifted left
-        # by one, the free low bit tells a pair's robot a (0) from robot b (1)
-        key = times.reshape(n * n_rob, k).view(np.uint64) << _ONE
-        self.key_a = key
-        self.key_b = key | _ONE
-
-
-def _pair_min(legs: _Legs, ra: np.ndarray, rb: np.ndarray) -> np.ndarray:
-    """Squared minimum distance of robot pairs ``(ra[j], rb[j])`` (flat robot indices)."""
-    k = legs.k
-    width = 2 * k
-    # merged breakpoints of each pair: sort keys that carry which robot a time belongs to
-    # (a's first on ties), see :class:`_Legs`
-    key = np.empty((len(ra), width), dtype=np.uint64)
-    legs.key_a.take(ra, axis=0, out=key[:, :k], mode="clip")
-    legs.key_b.take(rb, axis=0, out=key[:, k:], mode="clip")
-    key.sort(axis=1, kind="stable")  # two sorted runs: a linear merge
-    from_a = (key & _ONE) == 0
-    key >>= _ONE
-    tau = key.view(np.float64)
-    passed_a = np.cumsum(from_a, axis=1)  # >= 1: a's breakpoint 0 comes first
-    lb = np.arange(width) - passed_a
-    np.maximum(lb, 0, out=lb)
-    lb += (rb * k)[:, None]
-    la = passed_a
-    la += (ra * k - 1)[:, None]
-    # relative position a - b at every merged breakpoint
-    e = legs.vel.take(la)
-    e -= legs.vel.take(lb)
-    e *= tau
-    e += legs.origin.take(la)
-    e -= legs.origin.take(lb)
-    # the relative position is linear between merged breakpoints: closest point to 0
-    e0 = e[:, :-1]
-    u = e[:, 1:] - e0
-    x0, y0, ux, uy = e0.real, e0.imag, u.real, u.imag
-    uu = ux * ux + uy * uy
-    s = x0 * ux
-    s += y0 * uy
-    np.negative(s, out=s)
-    s /= np.maximum(uu, 1e-300)  # uu == 0 only with s == 0
-    np.clip(s, 0.0, 1.0, out=s)
-    u *= s
-    u += e0
-    d = u.real * u.real
-    d += u.imag * u.imag
-    return d.min(axis=1)

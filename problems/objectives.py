@@ -26,7 +26,10 @@ Readings of the paper's objectives
     so robots whose waypoints are further apart score lower.  With fewer than two robots
     there is nothing to separate and the value is 0.
 ``makespan`` (the paper's "time")
-    The time until the last robot arrives at unit speed: ``max over robots of path length``.
+    The time until the last robot arrives: at unit speed without waiting, ``max over robots of
+    path length``; in the timed model (delays and waits) the latest arrival time.
+``flowtime``
+    The sum over robots of their arrival times (total path length when nobody waits).
 """
 
 from __future__ import annotations
@@ -35,7 +38,15 @@ from collections.abc import Callable
 
 import numpy as np
 
-__all__ = ["OBJECTIVES", "evaluate", "length", "makespan", "separation", "smoothness"]
+__all__ = [
+    "OBJECTIVES",
+    "evaluate",
+    "flowtime",
+    "length",
+    "makespan",
+    "separation",
+    "smoothness",
+]
 
 
 def _check(paths: np.ndarray) -> np.ndarray:
@@ -48,8 +59,9 @@ def _check(paths: np.ndarray) -> np.ndarray:
 class _Segments:
     """Segment components of polylines ``x`` (N, R, K, 2), computed once and shared."""
 
-    def __init__(self, x: np.ndarray) -> None:
+    def __init__(self, x: np.ndarray, arrival: np.ndarray | None = None) -> None:
         self.x = x
+        self._arrival = arrival
         self.sx = x[:, :, 1:, 0] - x[:, :, :-1, 0]  # (N, R, K-1)
         self.sy = x[:, :, 1:, 1] - x[:, :, :-1, 1]
         self.dd = self.sx * self.sx + self.sy * self.sy
@@ -61,6 +73,11 @@ class _Segments:
         if self._robot_lengths is None:
             self._robot_lengths = np.sqrt(self.dd).sum(axis=2)
         return self._robot_lengths
+
+    @property
+    def arrival(self) -> np.ndarray:
+        """Arrival time of every robot, shape (N, R): its length unless waits were given."""
+        return self.robot_lengths if self._arrival is None else self._arrival
 
 
 def length(paths: np.ndarray) -> np.ndarray:
@@ -91,6 +108,20 @@ def makespan(paths: np.ndarray) -> np.ndarray:
     return _makespan(_Segments(_check(paths)))
 
 
+def flowtime(paths: np.ndarray) -> np.ndarray:
+    """Sum of the robots' arrival times at unit speed without waiting (their total length).
+
+    Parameters
+    ----------
+    paths : array_like, shape (N, R, K, 2)
+
+    Returns
+    -------
+    ndarray, shape (N,)
+    """
+    return _flowtime(_Segments(_check(paths)))
+
+
 def smoothness(paths: np.ndarray) -> np.ndarray:
     """Total absolute turning angle (radians) over all interior waypoints of all robots.
 
@@ -112,7 +143,11 @@ def _length(seg: _Segments) -> np.ndarray:
 
 
 def _makespan(seg: _Segments) -> np.ndarray:
-    return seg.robot_lengths.max(axis=1)
+    return seg.arrival.max(axis=1)
+
+
+def _flowtime(seg: _Segments) -> np.ndarray:
+    return seg.arrival.sum(axis=1)
 
 
 def _smoothness(seg: _Segments) -> np.ndarray:
@@ -137,7 +172,9 @@ def _smoothness(seg: _Segments) -> np.ndarray:
     return np.where(use, angle, 0.0).sum(axis=(1, 2))
 
 
-def evaluate(paths: np.ndarray, names: tuple[str, ...] | list[str]) -> np.ndarray:
+def evaluate(
+    paths: np.ndarray, names: tuple[str, ...] | list[str], arrival: np.ndarray | None = None
+) -> np.ndarray:
     """Several objectives at once, sharing the segment computations.
 
     Parameters
@@ -145,6 +182,9 @@ def evaluate(paths: np.ndarray, names: tuple[str, ...] | list[str]) -> np.ndarra
     paths : array_like, shape (N, R, K, 2)
     names : sequence of str
         Keys of :data:`OBJECTIVES`.
+    arrival : array_like, shape (N, R), optional
+        Arrival times of the robots in the timed model (``makespan`` and ``flowtime`` use
+        them); default: unit speed without waiting.
 
     Returns
     -------
@@ -160,8 +200,17 @@ def evaluate(paths: np.ndarray, names: tuple[str, ...] | list[str]) -> np.ndarra
     unknown = [n for n in names if n not in OBJECTIVES]
     if unknown:
         raise ValueError(f"unknown objective(s) {unknown}; choose from {sorted(OBJECTIVES)}")
-    seg = _Segments(x)
-    shared = {"length": _length, "makespan": _makespan, "smoothness": _smoothness}
+    if arrival is not None:
+        arrival = np.asarray(arrival, dtype=float)
+        if arrival.shape != x.shape[:2]:
+            raise ValueError(f"arrival must have shape {x.shape[:2]}, got {arrival.shape}")
+    seg = _Segments(x, arrival)
+    shared = {
+        "length": _length,
+        "makespan": _makespan,
+        "flowtime": _flowtime,
+        "smoothness": _smoothness,
+    }
     out = np.empty((len(x), len(names)))
     for j, name in enumerate(names):
         out[:, j] = shared[name](seg) if name in shared else OBJECTIVES[name](x)
@@ -202,4 +251,5 @@ OBJECTIVES: dict[str, Callable[[np.ndarray], np.ndarray]] = {
     "smoothness": smoothness,
     "separation": separation,
     "makespan": makespan,
+    "flowtime": flowtime,
 }

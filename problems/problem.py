@@ -1,15 +1,28 @@
 """`MultiRobotPathProblem`: multi-robot path planning as a vectorised pymoo Problem.
 
-Decision vector: for each robot, ``n_waypoints`` interior waypoints ``(x, y)`` between its
-fixed start and target, i.e. ``X.reshape(N, n_robots, n_waypoints, 2)``; ``xl``/``xu`` come from
-the arena's bounds.  Objectives (all minimised) are chosen by name from
-:data:`problems.objectives.OBJECTIVES`.  Constraints (``G <= 0`` feasible), in order:
+Decision vector, in order:
+
+* for each robot, ``n_waypoints`` interior waypoints ``(x, y)`` between its fixed start and
+  target (``R * n_waypoints * 2`` values, bounds from the arena);
+* with ``timing="departure"`` or ``"waits"``: a departure delay per robot (``R`` values in
+  ``[0, max_wait]``);
+* with ``timing="waits"``: a wait at each interior waypoint (``R * n_waypoints`` values in
+  ``[0, max_wait]``).
+
+Robots move at unit speed. Without timing (the paper's model) they all leave at ``t = 0`` and
+never stop before their target; with it, robot ``r`` leaves after its delay and stays at each
+waypoint for its wait (:func:`problems.trajectory.schedule`), so it can *yield* to another
+robot instead of detouring. Objectives (all minimised) are chosen by name from
+:data:`problems.objectives.OBJECTIVES`; ``makespan`` (latest arrival) and ``flowtime`` (sum of
+arrivals) count the waits. Constraints (``G <= 0`` feasible), in order:
 
 * one column per robot: the length of its polyline inside the open interior of
   ``arena.blocked`` (touching, running along an edge, passing a vertex is 0);
-* one column ``max(0, arena.min_separation - d_min)`` with ``d_min`` the exact minimum centre
-  distance of any two robots moving synchronously at unit speed, each waiting at its target
-  (:func:`problems.geometry.min_sync_distance`).
+* with ``conflicts="per_robot"`` (default), one column per robot: the summed shortfall
+  ``sum_j max(0, min_separation - d(r, j))`` of its exact closest approach ``d`` to every other
+  robot along the timed trajectories (:func:`problems.geometry.separation_shortfall`), so the
+  violation falls with every conflict resolved; with ``conflicts="worst"``, one column
+  ``max(0, min_separation - d_min)`` of the closest pair only.
 
 The whole population is evaluated with numpy, no Python loop over individuals.
 """
@@ -23,11 +36,17 @@ import numpy as np
 from pymoo.core.problem import Problem
 
 from .arena import Arena
-from .geometry import interior_length, min_sync_distance, prepare_edges
+from .geometry import interior_length, prepare_edges, separation_shortfall
 from .objectives import OBJECTIVES
 from .objectives import evaluate as _objectives
+from .trajectory import arrival_times, schedule
 
-__all__ = ["MultiRobotPathProblem"]
+__all__ = ["MultiRobotPathProblem", "TIMINGS", "CONFLICTS"]
+
+#: Timing models: the paper's (``"none"``), a departure delay per robot, delays and waits.
+TIMINGS = ("none", "departure", "waits")
+#: Separation constraint forms.
+CONFLICTS = ("per_robot", "worst")
 
 
 class MultiRobotPathProblem(Problem):
@@ -41,19 +60,30 @@ class MultiRobotPathProblem(Problem):
         Interior waypoints per robot (``>= 1``).
     objectives : sequence of str, default ("length", "smoothness")
         Names from :data:`problems.objectives.OBJECTIVES`: ``"length"``, ``"smoothness"``,
-        ``"separation"``, ``"makespan"``.
+        ``"separation"``, ``"makespan"``, ``"flowtime"``.
+    timing : {"none", "departure", "waits"}, default "none"
+        Timing variables (see the module docstring); ``"none"`` is the paper's model.
+    max_wait : float, optional
+        Upper bound of every delay and wait; default the time to cross the map,
+        ``max(xmax - xmin, ymax - ymin)``.
+    conflicts : {"per_robot", "worst"}, default "per_robot"
+        Form of the separation constraint (see the module docstring).
 
     Attributes
     ----------
     arena : Arena
     n_waypoints : int
     objectives : tuple of str
+    timing : str
+    max_wait : float
+    conflicts : str
 
     Raises
     ------
     ValueError
         If ``arena`` is not an Arena, ``n_waypoints < 1``, ``objectives`` is empty, repeats a
-        name or names an unknown objective.
+        name or names an unknown objective, or ``timing``, ``max_wait`` or ``conflicts`` is
+        not one of the allowed values.
 
     Examples
     --------
@@ -61,7 +91,11 @@ class MultiRobotPathProblem(Problem):
     >>> problem = MultiRobotPathProblem(load_arena("case1"), n_waypoints=4,
     ...                                 objectives=("length", "separation"))
     >>> problem.n_var, problem.n_obj, problem.n_ieq_constr
-    (16, 2, 3)
+    (16, 2, 4)
+    >>> timed = MultiRobotPathProblem(load_arena("case1"), n_waypoints=4,
+    ...                               objectives=("length", "makespan"), timing="waits")
+    >>> timed.n_var  # 16 waypoint coordinates, 2 delays, 8 waits
+    26
     """
 
     def __init__(
@@ -69,6 +103,10 @@ class MultiRobotPathProblem(Problem):
         arena: Arena,
         n_waypoints: int = 6,
         objectives: Sequence[str] = ("length", "smoothness"),
+        *,
+        timing: str = "none",
+        max_wait: float | None = None,
+        conflicts: str = "per_robot",
     ) -> None:
         if not isinstance(arena, Arena):
             raise ValueError(f"arena must be an Arena, got {type(arena).__name__}")
@@ -84,25 +122,53 @@ class MultiRobotPathProblem(Problem):
             raise ValueError(f"unknown objective(s) {unknown}; choose from {sorted(OBJECTIVES)}")
         if len(set(names)) != len(names):
             raise ValueError(f"objectives repeat a name: {list(names)}")
+        if timing not in TIMINGS:
+            raise ValueError(f"timing must be one of {TIMINGS}, got {timing!r}")
+        if conflicts not in CONFLICTS:
+            raise ValueError(f"conflicts must be one of {CONFLICTS}, got {conflicts!r}")
+        xmin, ymin, xmax, ymax = arena.bounds
+        if max_wait is None:
+            max_wait = max(xmax - xmin, ymax - ymin)
+        if isinstance(max_wait, bool) or not isinstance(max_wait, (int, float, np.number)):
+            raise ValueError(f"max_wait must be a number > 0, got {max_wait!r}")
+        if not (np.isfinite(max_wait) and max_wait > 0):
+            raise ValueError(f"max_wait must be finite and > 0, got {max_wait!r}")
         self.arena = arena
         self.n_waypoints = int(n_waypoints)
         self.objectives = names
+        self.timing = timing
+        self.max_wait = float(max_wait)
+        self.conflicts = conflicts
         self._edges = prepare_edges(arena.edges)
         self._reference: np.ndarray | None = None
         n_rob = arena.n_robots
-        xmin, ymin, xmax, ymax = arena.bounds
-        xl = np.tile([xmin, ymin], n_rob * self.n_waypoints)
-        xu = np.tile([xmax, ymax], n_rob * self.n_waypoints)
+        self.n_path_var = n_rob * self.n_waypoints * 2
+        n_time = {"none": 0, "departure": n_rob, "waits": n_rob * (1 + self.n_waypoints)}[timing]
+        xl = np.concatenate([np.tile([xmin, ymin], n_rob * self.n_waypoints), np.zeros(n_time)])
+        xu = np.concatenate(
+            [np.tile([xmax, ymax], n_rob * self.n_waypoints), np.full(n_time, self.max_wait)]
+        )
+        n_sep = n_rob if conflicts == "per_robot" else 1
         super().__init__(
-            n_var=n_rob * self.n_waypoints * 2,
+            n_var=self.n_path_var + n_time,
             n_obj=len(names),
-            n_ieq_constr=n_rob + 1,
+            n_ieq_constr=n_rob + (n_sep if n_rob > 1 else 0),
             xl=xl,
             xu=xu,
             vtype=float,
         )
 
-    # --- decision vector <-> polylines ------------------------------------------------------
+    # --- decision vector <-> polylines and timing -----------------------------------------------
+    def _rows(self, X: np.ndarray) -> np.ndarray:
+        x = np.asarray(X, dtype=float)
+        if x.ndim == 1:
+            x = x[None]
+        if x.ndim != 2 or x.shape[1] != self.n_var:
+            raise ValueError(
+                f"X must have shape (N, {self.n_var}) or ({self.n_var},), got {x.shape}"
+            )
+        return x
+
     def decode(self, X: np.ndarray) -> np.ndarray:
         """Full polylines (start, waypoints, target) of each individual.
 
@@ -120,28 +186,55 @@ class MultiRobotPathProblem(Problem):
         ValueError
             If the last axis is not ``n_var`` long.
         """
-        x = np.asarray(X, dtype=float)
-        if x.ndim == 1:
-            x = x[None]
-        if x.ndim != 2 or x.shape[1] != self.n_var:
-            raise ValueError(
-                f"X must have shape (N, {self.n_var}) or ({self.n_var},), got {x.shape}"
-            )
+        x = self._rows(X)
         n, n_rob, n_wp = len(x), self.arena.n_robots, self.n_waypoints
         out = np.empty((n, n_rob, n_wp + 2, 2))
         out[:, :, 0] = self.arena.starts
         out[:, :, -1] = self.arena.targets
-        out[:, :, 1:-1] = x.reshape(n, n_rob, n_wp, 2)
+        out[:, :, 1:-1] = x[:, : self.n_path_var].reshape(n, n_rob, n_wp, 2)
         return out
 
-    def encode(self, paths: np.ndarray) -> np.ndarray:
-        """Decision vectors of full polylines (the inverse of :meth:`decode`).
+    def decode_timing(self, X: np.ndarray) -> tuple[np.ndarray | None, np.ndarray | None]:
+        """Departure delays ``(N, n_robots)`` and waypoint waits ``(N, n_robots, n_waypoints)``.
+
+        Each is None when the timing model has no such variables. Values are clipped at 0 (a
+        negative wait is no wait).
+        """
+        x = self._rows(X)
+        n, n_rob = len(x), self.arena.n_robots
+        if self.timing == "none":
+            return None, None
+        p = self.n_path_var
+        delays = np.maximum(x[:, p : p + n_rob], 0.0)
+        if self.timing == "departure":
+            return delays, None
+        return delays, np.maximum(x[:, p + n_rob :].reshape(n, n_rob, self.n_waypoints), 0.0)
+
+    def trajectories(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Timed trajectories ``(times, points)`` of each individual's robots.
+
+        See :func:`problems.trajectory.schedule`: ``times`` ``(N, R, M)``, ``points``
+        ``(N, R, M, 2)``, with ``M = n_waypoints + 2`` without timing and twice that with it.
+        """
+        return schedule(self.decode(X), *self.decode_timing(X))
+
+    def encode(
+        self,
+        paths: np.ndarray,
+        delays: np.ndarray | None = None,
+        waits: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """Decision vectors of full polylines and timing (the inverse of :meth:`decode`).
 
         Parameters
         ----------
         paths : array_like, shape (N, n_robots, n_waypoints + 2, 2)
             A single individual of shape ``(n_robots, n_waypoints + 2, 2)`` is accepted too.
             Each robot's polyline must begin at its start and end at its target.
+        delays : array_like, shape (N, n_robots), optional
+            Departure delays (timing ``"departure"`` or ``"waits"``; default 0).
+        waits : array_like, shape (N, n_robots, n_waypoints), optional
+            Waits at the waypoints (timing ``"waits"``; default 0).
 
         Returns
         -------
@@ -150,11 +243,12 @@ class MultiRobotPathProblem(Problem):
         Raises
         ------
         ValueError
-            On a wrong shape, or naming the robot whose polyline does not begin at its start or
-            end at its target.
+            On a wrong shape, timing values the model has no variables for, or naming the
+            robot whose polyline does not begin at its start or end at its target.
         """
         p = np.asarray(paths, dtype=float)
-        shape = (self.arena.n_robots, self.n_waypoints + 2, 2)
+        n_rob = self.arena.n_robots
+        shape = (n_rob, self.n_waypoints + 2, 2)
         if p.ndim == 3:
             p = p[None]
         if p.ndim != 4 or p.shape[1:] != shape:
@@ -168,35 +262,62 @@ class MultiRobotPathProblem(Problem):
             if bad.any():
                 i = int(np.flatnonzero(bad)[0])
                 raise ValueError(f"robot {i}: polyline does not {what} {tuple(ref[i].tolist())}")
-        return p[:, :, 1:-1].reshape(len(p), self.n_var).copy()
+        n = len(p)
+        parts = [p[:, :, 1:-1].reshape(n, self.n_path_var)]
+        if delays is not None and self.timing == "none":
+            raise ValueError("delays given, but the problem has timing='none'")
+        if waits is not None and self.timing != "waits":
+            raise ValueError(f"waits given, but the problem has timing={self.timing!r}")
+        if self.timing != "none":
+            d = np.zeros((n, n_rob)) if delays is None else np.asarray(delays, dtype=float)
+            parts.append(np.broadcast_to(d, (n, n_rob)))
+        if self.timing == "waits":
+            w = np.zeros((n, n_rob, self.n_waypoints)) if waits is None else np.asarray(waits)
+            parts.append(np.broadcast_to(w, (n, n_rob, self.n_waypoints)).reshape(n, -1))
+        return np.concatenate(parts, axis=1).astype(float)
 
     # --- evaluation -------------------------------------------------------------------------
-    def constraints(self, paths: np.ndarray) -> np.ndarray:
+    def constraints(
+        self, paths: np.ndarray, times: np.ndarray | None = None, points: np.ndarray | None = None
+    ) -> np.ndarray:
         """Constraint columns ``G`` of decoded polylines (see the module docstring).
 
         Parameters
         ----------
         paths : ndarray, shape (N, n_robots, K, 2)
+        times, points : ndarray, optional
+            Timed trajectories of ``paths`` (:meth:`trajectories`); default unit speed from
+            ``t = 0``.
 
         Returns
         -------
-        ndarray, shape (N, n_robots + 1)
+        ndarray, shape (N, n_ieq_constr)
         """
         n, n_rob, k = paths.shape[:3]
         p = paths[:, :, :-1].reshape(-1, 2)
         q = paths[:, :, 1:].reshape(-1, 2)
         inside = interior_length(p, q, self._edges).reshape(n, n_rob, k - 1).sum(axis=2)
+        if n_rob < 2:
+            return inside
         sep = self.arena.min_separation
-        if n_rob > 1 and sep > 0:
-            gap = np.maximum(0.0, sep - min_sync_distance(paths))
+        if points is None:
+            points = paths
+        if self.conflicts == "worst":
+            short = _worst_pair(points, sep, times) if sep > 0 else np.zeros((n, 1))
         else:
-            gap = np.zeros(n)
-        return np.column_stack([inside, gap])
+            short = separation_shortfall(points, sep, times) if sep > 0 else np.zeros((n, n_rob))
+        return np.column_stack([inside, short])
 
     def _evaluate(self, x: np.ndarray, out: dict[str, Any], *args: Any, **kwargs: Any) -> None:
         paths = self.decode(x)
-        out["F"] = _objectives(paths, self.objectives)
-        out["G"] = self.constraints(paths)
+        delays, waits = self.decode_timing(x)
+        if delays is None:
+            times, points, arrival = None, paths, None
+        else:
+            times, points = schedule(paths, delays, waits)
+            arrival = arrival_times(times)
+        out["F"] = _objectives(paths, self.objectives, arrival=arrival)
+        out["G"] = self.constraints(paths, times, points)
 
     # --- reference ----------------------------------------------------------------------------
     def reference_lengths(self) -> np.ndarray:
@@ -219,3 +340,13 @@ class MultiRobotPathProblem(Problem):
             )
         out = self._reference.copy()
         return out
+
+
+def _worst_pair(points: np.ndarray, sep: float, times: np.ndarray | None) -> np.ndarray:
+    """``max(0, sep - d_min)`` over robot pairs, ``(N, 1)``."""
+    from .geometry import close_pairs
+
+    pairs = close_pairs(points, sep, times)
+    out = np.zeros(len(points))
+    np.maximum.at(out, pairs.individual, sep - pairs.distance)
+    return out[:, None]

@@ -9,7 +9,15 @@ from hypothesis import strategies as st
 from shapely.geometry import LineString, Polygon, box
 
 import problems._edges as edges_mod
-from problems.geometry import interior_length, min_sync_distance, prepare_edges
+from problems._interior import RTOL
+from problems.geometry import (
+    close_pairs,
+    interior_length,
+    min_sync_distance,
+    prepare_edges,
+    separation_shortfall,
+)
+from problems.trajectory import schedule
 
 
 def edges_of(geom) -> np.ndarray:
@@ -147,15 +155,41 @@ def segments_for(draw, geom):
     return np.array(ps, float), np.array(qs, float)
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+def shifted(p, q, delta):
+    """The segments moved sideways by ``delta`` (along their left normal)."""
+    d = q - p
+    n = np.column_stack([-d[:, 1], d[:, 0]])
+    n /= np.maximum(np.linalg.norm(n, axis=1), 1e-300)[:, None]
+    return p + delta * n, q + delta * n
+
+
+@settings(
+    max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+)
 @given(data=st.data())
 def test_interior_length_matches_shapely(data):
+    """Equal to shapely's length up to the documented tolerance: a boundary vertex within
+    ``RTOL * scale`` of a segment's line counts as on it, so a segment that close to an edge may
+    take the value shapely gives for the segment moved off that line by a few ``RTOL * scale``."""
     geom = data.draw(grid_polygons())
     p, q = data.draw(segments_for(geom))
     got = interior_length(p, q, edges_of(geom))
-    ref = shapely_interior(p, q, geom)
-    np.testing.assert_allclose(got, ref, atol=1e-9, rtol=1e-9)
     assert np.all(got >= 0)
+    ref = shapely_interior(p, q, geom)
+    scale = max(float(np.abs(np.concatenate([p, q])).max()), 21.0)
+    close = np.isclose(got, ref, atol=1e-9, rtol=1e-9)
+    for delta in (4 * RTOL * scale, -4 * RTOL * scale):
+        pp, qq = shifted(p, q, delta)
+        close |= np.isclose(got, shapely_interior(pp, qq, geom), atol=1e-8, rtol=1e-8)
+    assert close.all(), (p[~close], q[~close], got[~close], ref[~close])
+
+
+def test_segment_a_hair_off_an_edge_follows_the_documented_tolerance():
+    """The example hypothesis once found: 1e-12 inside a square's edge counts as on it."""
+    square = box(0, 0, 2, 2)
+    p, q = np.array([[-1.0, 1e-12]]), np.array([[3.0, 1e-12]])
+    assert interior_length(p, q, edges_of(square))[0] == 0.0
+    assert shapely_interior(p, q, square)[0] == pytest.approx(2.0)  # shapely: inside
 
 
 def test_many_random_segments_case_like():
@@ -201,7 +235,7 @@ def dense_min_distance(paths, n_samples=4001):
     return out, steps
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=40, deadline=None, derandomize=True)
 @given(
     pts=st.lists(
         st.tuples(st.integers(0, 6), st.integers(0, 6)), min_size=2 * 2 * 1, max_size=3 * 3 * 5
@@ -248,3 +282,124 @@ def test_min_sync_distance_vectorised_matches_one_by_one():
     np.testing.assert_allclose(together, alone)
     line = LineString(paths[0, 0])  # sanity: the kernel is not a path-to-path distance
     assert together[0] >= line.distance(LineString(paths[0, 1])) - 1e-12
+
+
+# --- timed trajectories, conflicts ------------------------------------------------------------
+
+
+def dense_timed_min_distance(times, points, n_samples=6001):
+    """Per pair, the minimum over densely sampled times, with np.interp on each robot."""
+    t_end = times[..., -1].max()
+    ts = np.linspace(0.0, t_end, n_samples)
+    r = times.shape[0]
+    pos = np.stack(
+        [
+            np.column_stack(
+                [np.interp(ts, times[k], points[k, :, 0]), np.interp(ts, times[k], points[k, :, 1])]
+            )
+            for k in range(r)
+        ]
+    )
+    d = {(a, b): np.linalg.norm(pos[a] - pos[b], axis=1).min() for a in range(r) for b in range(a)}
+    return d, ts[1] - ts[0]
+
+
+@settings(max_examples=40, deadline=None, derandomize=True)
+@given(
+    pts=st.lists(st.tuples(st.integers(0, 6), st.integers(0, 6)), min_size=12, max_size=12),
+    delays=st.lists(st.floats(0, 3), min_size=3, max_size=3),
+    waits=st.lists(st.floats(0, 2), min_size=6, max_size=6),
+)
+def test_timed_distance_against_dense_sampling(pts, delays, waits):
+    paths = np.array(pts, float).reshape(1, 3, 4, 2) * 0.5
+    t, x = schedule(paths, np.array([delays]), np.array(waits).reshape(1, 3, 2))
+    exact = min_sync_distance(x, t)[0]
+    dense, step = dense_timed_min_distance(t[0], x[0])
+    assert exact <= min(dense.values()) + 1e-9
+    assert min(dense.values()) - exact <= step + 1e-9  # relative speed <= 2
+    sep = 1.0
+    pairs = close_pairs(x, sep, t)
+    for a, b, d in zip(pairs.a, pairs.b, pairs.distance, strict=True):
+        assert d <= dense[(b, a)] + 1e-9 and dense[(b, a)] - d <= step + 1e-9
+    found = {(int(b), int(a)) for a, b in zip(pairs.a, pairs.b, strict=True)}
+    assert {k for k, v in dense.items() if v < sep - step - 1e-9} <= found
+
+
+def test_a_delay_resolves_a_crossing():
+    """Robot 0 goes right along y = 5, robot 1 up along x = 5: both reach (5, 5) at t = 5."""
+    cross = np.array([[[(0.0, 5.0), (10.0, 5.0)], [(5.0, 0.0), (5.0, 10.0)]]])
+    assert min_sync_distance(cross)[0] == pytest.approx(0.0, abs=1e-12)
+    t, x = schedule(cross, np.array([[0.0, 3.0]]))
+    # r0 = (t, 5), r1 = (5, t - 3): closest at t = 6.5, 3 / sqrt(2) apart
+    assert min_sync_distance(x, t)[0] == pytest.approx(3 / np.sqrt(2), abs=1e-12)
+    pairs = close_pairs(x, 2.5, t)
+    assert pairs.time[0] == pytest.approx(6.5, abs=1e-9)
+    assert len(close_pairs(x, 2.0, t).a) == 0
+
+
+def lanes(n):
+    """n robots in separate horizontal lanes 2 apart, all going right: no conflict."""
+    y = 2.0 * np.arange(n)
+    return np.stack(
+        [np.column_stack([np.zeros(n), y]), np.column_stack([np.full(n, 10.0), y])], axis=1
+    )
+
+
+@pytest.mark.parametrize("n_conflicts", [2, 3, 7])
+def test_shortfall_counts_every_conflict(n_conflicts):
+    """Each head-on pair adds its shortfall to both robots; resolving one lowers the total."""
+    base = lanes(2 * n_conflicts)  # robots 2k, 2k+1 will meet head-on in lane 2k
+    paths = base.copy()
+    for k in range(n_conflicts):
+        paths[2 * k + 1] = base[2 * k][::-1] + [0.0, 0.2]  # 0.2 off the lane, other way
+    sep = 0.5
+    short = separation_shortfall(paths[None], sep)[0]
+    np.testing.assert_allclose(short, np.full(2 * n_conflicts, sep - 0.2), atol=1e-12)
+    totals = [short.sum()]
+    for k in range(n_conflicts):  # resolve the conflicts one at a time
+        paths[2 * k + 1] = base[2 * k + 1]
+        totals.append(separation_shortfall(paths[None], sep)[0].sum())
+    assert all(a > b for a, b in zip(totals, totals[1:], strict=False))
+    assert totals[-1] == 0.0
+
+
+def test_shortfall_three_robots_one_point():
+    """Three robots through one point at one time: three pairs, each robot in two."""
+    ang = np.array([0.0, 2 * np.pi / 3, 4 * np.pi / 3])
+    s = np.column_stack([np.cos(ang), np.sin(ang)]) * 5
+    paths = np.stack([s, -s], axis=1)[None]
+    short = separation_shortfall(paths, 1.0)
+    np.testing.assert_allclose(short, [[2.0, 2.0, 2.0]], atol=1e-9)
+    assert len(close_pairs(paths, 1.0).a) == 3
+
+
+@settings(max_examples=30, deadline=None, derandomize=True)
+@given(seed=st.integers(0, 10_000), timed=st.booleans())
+def test_broad_phase_misses_nothing(seed, timed):
+    """separation_shortfall (broad phase + exact pairs) equals the all-pairs computation."""
+    rng = np.random.default_rng(seed)
+    n, r, k = 3, int(rng.integers(2, 9)), int(rng.integers(2, 6))
+    paths = rng.uniform(0, 10, (n, r, k, 2))
+    sep = float(rng.uniform(0.1, 3.0))
+    t, x = (None, paths)
+    if timed:
+        t, x = schedule(paths, rng.uniform(0, 3, (n, r)), rng.uniform(0, 2, (n, r, k - 2)))
+    want = np.zeros((n, r))
+    for a in range(r):
+        for b in range(a + 1, r):
+            d = min_sync_distance(x[:, [a, b]], None if t is None else t[:, [a, b]])
+            want[:, a] += np.maximum(0.0, sep - d)
+            want[:, b] += np.maximum(0.0, sep - d)
+    np.testing.assert_allclose(separation_shortfall(x, sep, t), want, atol=1e-9)
+
+
+def test_timed_bad_input():
+    paths = np.zeros((1, 2, 3, 2))
+    with pytest.raises(ValueError, match="times must have shape"):
+        min_sync_distance(paths, np.zeros((1, 2, 2)))
+    with pytest.raises(ValueError, match="start at 0"):
+        min_sync_distance(paths, np.ones((1, 2, 3)))
+    with pytest.raises(ValueError, match="non-decreasing"):
+        min_sync_distance(paths, np.array([[[0.0, 2.0, 1.0]] * 2]))
+    with pytest.raises(ValueError, match="min_separation"):
+        separation_shortfall(paths, -1.0)

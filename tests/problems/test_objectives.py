@@ -70,7 +70,7 @@ def test_vectorised_over_population():
 
 
 def test_names_and_bad_shape():
-    assert set(OBJECTIVES) == {"length", "smoothness", "separation", "makespan"}
+    assert set(OBJECTIVES) == {"length", "smoothness", "separation", "makespan", "flowtime"}
     with pytest.raises(ValueError, match="paths must have shape"):
         length(np.zeros((2, 3, 2)))
 
@@ -86,3 +86,14 @@ def test_evaluate_shares_work_but_matches_each_function():
         np.testing.assert_array_equal(got[:, j], OBJECTIVES[name](paths), err_msg=name)
     with pytest.raises(ValueError, match="unknown objective"):
         evaluate(paths, ("length", "speed"))
+
+
+def test_time_objectives_use_the_arrival_times():
+    paths = np.array([[[[0, 0], [3, 4]], [[0, 0], [0, 2]]]], float)
+    np.testing.assert_allclose(evaluate(paths, ["makespan", "flowtime"]), [[5.0, 7.0]])
+    arrival = np.array([[5.0, 9.5]])  # robot 1 waited 7.5
+    np.testing.assert_allclose(
+        evaluate(paths, ["length", "makespan", "flowtime"], arrival=arrival), [[7.0, 9.5, 14.5]]
+    )
+    with pytest.raises(ValueError, match="arrival must have shape"):
+        evaluate(paths, ["makespan"], arrival=np.zeros(2))

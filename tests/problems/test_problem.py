@@ -25,7 +25,7 @@ def test_sizes_bounds_and_attributes():
     problem = MultiRobotPathProblem(square_arena(), n_waypoints=3, objectives=["length"])
     assert problem.n_var == 2 * 3 * 2
     assert problem.n_obj == 1
-    assert problem.n_ieq_constr == 3
+    assert problem.n_ieq_constr == 4  # per robot: inside obstacles, separation shortfall
     assert problem.objectives == ("length",)
     assert problem.n_waypoints == 3
     np.testing.assert_array_equal(problem.xl, [0, 0] * 6)
@@ -90,11 +90,10 @@ def test_edge_touching_is_feasible_and_crossing_is_not():
     crossing = [[[1, 5], [3, 5], [5, 5], [7, 5], [9, 5]]]  # straight through the square
     corner = [[[1, 5], [4, 6], [4, 6], [6, 6], [9, 5]]]  # zero-length segment at a corner
     F, G = evaluate(problem, np.array([hugging, crossing, corner], float))
-    assert G.shape == (3, 2)
+    assert G.shape == (3, 1)  # one robot: no separation column
     assert G[0, 0] == 0.0
     assert G[1, 0] == pytest.approx(2.0)
     assert G[2, 0] == 0.0
-    assert np.all(G[:, 1] == 0.0)  # one robot: never a separation conflict
     assert F[1, 0] == pytest.approx(8.0)
     assert F[1, 1] == pytest.approx(0.0)
 
@@ -162,3 +161,91 @@ def test_runs_with_pymoo_nsga2():
     assert res.algorithm.evaluator.n_eval == 48
     assert res.F is not None and res.F.shape[1] == 2
     assert problem.decode(res.X).shape[1:] == (2, 4, 2)
+
+
+# --- the timed model ----------------------------------------------------------------------------
+
+
+def crossing_arena():
+    """Robot 0 goes right along y = 5, robot 1 up along x = 5: they meet at (5, 5) at t = 4."""
+    return Arena(
+        bounds=(0, 0, 10, 10),
+        obstacles=[[(8, 8), (9, 8), (9, 9)]],
+        robots=[((1, 5), (9, 5)), ((5, 1), (5, 9))],
+        robot_radius=0.25,
+    )
+
+
+def test_timed_layout_and_bounds():
+    arena = crossing_arena()
+    p = MultiRobotPathProblem(arena, n_waypoints=3, timing="waits", max_wait=7.5)
+    assert p.n_var == 2 * 3 * 2 + 2 + 2 * 3
+    np.testing.assert_array_equal(p.xl[12:], 0.0)
+    np.testing.assert_array_equal(p.xu[12:], 7.5)
+    d = MultiRobotPathProblem(arena, n_waypoints=3, timing="departure")
+    assert d.n_var == 14 and d.max_wait == 10.0  # default: the time to cross the map
+    rng = np.random.default_rng(0)
+    X = rng.uniform(p.xl, p.xu, (4, p.n_var))
+    delays, waits = p.decode_timing(X)
+    np.testing.assert_array_equal(p.encode(p.decode(X), delays, waits), X)
+    times, points = p.trajectories(X)
+    assert times.shape == (4, 2, 10) and points.shape == (4, 2, 10, 2)
+
+
+def test_a_delay_makes_a_crossing_feasible_and_costs_time_not_length():
+    arena = crossing_arena()
+    p = MultiRobotPathProblem(
+        arena, n_waypoints=1, objectives=("length", "makespan", "flowtime"), timing="waits"
+    )
+    paths = np.array([[[1, 5], [5, 5], [9, 5]], [[5, 1], [5, 5], [5, 9]]], float)
+    X = p.encode(np.stack([paths, paths]), delays=[[0.0, 0.0], [0.0, 1.0]])
+    F, G = p.evaluate(X, return_values_of=["F", "G"])
+    np.testing.assert_allclose(G[0, 2:], [0.5, 0.5])  # they meet: each robot 0.5 short
+    # robot 1 one unit later: closest approach 1 / sqrt(2) > 0.5
+    np.testing.assert_array_equal(G[1], 0.0)
+    np.testing.assert_allclose(F[:, 0], [16.0, 16.0])  # same length
+    np.testing.assert_allclose(F[:, 1], [8.0, 9.0])  # makespan: latest arrival
+    np.testing.assert_allclose(F[:, 2], [16.0, 17.0])  # flowtime: sum of arrivals
+    # a wait at the waypoint is a wait too: robot 0 stops at (5, 5) ... and is hit there
+    X = p.encode(paths[None], waits=[[[2.0], [0.0]]])
+    F, G = p.evaluate(X, return_values_of=["F", "G"])
+    assert G[0, 2] > 0 and F[0, 1] == pytest.approx(10.0)
+
+
+def test_untimed_model_is_the_paper_model():
+    arena = load_arena("case2_four")
+    a = MultiRobotPathProblem(arena, n_waypoints=4, objectives=("length", "makespan"))
+    b = MultiRobotPathProblem(
+        arena, n_waypoints=4, objectives=("length", "makespan"), timing="waits"
+    )
+    X = np.random.default_rng(2).uniform(a.xl, a.xu, (6, a.n_var))
+    Xb = b.encode(a.decode(X))  # all delays and waits 0
+    Fa, Ga = a.evaluate(X, return_values_of=["F", "G"])
+    Fb, Gb = b.evaluate(Xb, return_values_of=["F", "G"])
+    np.testing.assert_allclose(Fa, Fb)
+    np.testing.assert_allclose(Ga, Gb, atol=1e-12)
+
+
+def test_worst_pair_constraint_keeps_one_column():
+    arena = crossing_arena()
+    p = MultiRobotPathProblem(arena, n_waypoints=1, conflicts="worst")
+    assert p.n_ieq_constr == 3
+    paths = np.array([[[1, 5], [5, 5], [9, 5]], [[5, 1], [5, 5], [5, 9]]], float)
+    G = p.evaluate(p.encode(paths[None]), return_values_of=["G"])
+    np.testing.assert_allclose(G[0], [0.0, 0.0, 0.5])
+
+
+def test_timing_validation():
+    arena = crossing_arena()
+    with pytest.raises(ValueError, match="timing must be one of"):
+        MultiRobotPathProblem(arena, timing="wait")
+    with pytest.raises(ValueError, match="max_wait must be finite and > 0"):
+        MultiRobotPathProblem(arena, timing="waits", max_wait=np.inf)
+    with pytest.raises(ValueError, match="max_wait must be a number"):
+        MultiRobotPathProblem(arena, timing="waits", max_wait="5")
+    with pytest.raises(ValueError, match="conflicts must be one of"):
+        MultiRobotPathProblem(arena, conflicts="all")
+    untimed = MultiRobotPathProblem(arena, n_waypoints=1)
+    paths = untimed.decode(np.full(untimed.n_var, 5.0))
+    with pytest.raises(ValueError, match="delays given, but the problem has timing='none'"):
+        untimed.encode(paths, delays=[[1.0, 0.0]])

@@ -1,0 +1,197 @@
+"""Robot-pair kernels behind :mod:`problems.geometry`: the exact closest approach of two timed
+trajectories, and a space-time broad phase that finds the pairs that can come close at all.
+
+Trajectories are flat: ``times`` ``(B, M)`` non-decreasing from ``times[:, 0] == 0``, ``points``
+``(B, M, 2)`` (see :mod:`problems.trajectory`). After its last breakpoint a robot waits at its
+last point.
+
+Exact kernel (:func:`pair_closest`)
+    For a pair, the two robots' breakpoint times are merged (a stable sort of ``2M`` keys); on
+    each merged interval both move linearly, so their difference is linear in time and its
+    minimum norm has a closed form (clamped projection of the origin onto a segment).
+
+Broad phase (:func:`candidate_pairs`)
+    The time axis is cut into windows of length ``h`` (a few times the reach, at most 64
+    windows). A robot moves at most ``h`` per window at unit speed, so its space-time box over a
+    window (its positions at the window's ends and at its breakpoints inside) is small. Two
+    robots can come within ``reach`` of each other only if their boxes of one window, each grown
+    by ``reach / 2``, overlap. The boxes of every (individual, window) are swept along the axis
+    on which they are thinnest (sort-and-sweep, vectorised with one ``argsort`` and one
+    ``searchsorted`` over all groups at once, the groups laid end to end), the other axis is
+    tested, and the surviving pairs are deduplicated. Pairs whose boxes never overlap cost
+    nothing beyond the sort.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .trajectory import positions_at
+
+_ONE = np.uint64(1)
+#: Element budget per block of pair rows times merged breakpoints in :func:`pair_closest`.
+_DBLOCK = 1 << 15
+#: Boxes per block of individuals in :func:`candidate_pairs` (bounds its memory).
+_BOX_BLOCK = 1 << 16
+#: Most time windows of the broad phase.
+MAX_WINDOWS = 64
+
+
+class Legs:
+    """Flat per-leg tables of trajectories, as complex numbers ``x + iy``.
+
+    Leg ``M - 1`` of each trajectory is the wait at its last point (velocity 0), so the leg a
+    robot is on at a time is "its breakpoints passed - 1". On leg ``l`` the position at time
+    ``t`` is ``origin[l] + t * vel[l]``. ``key_a`` / ``key_b`` are the breakpoint times as sort
+    keys for a pair's first / second robot (IEEE bits shifted left by one, the free low bit
+    telling the two apart; valid because times are ``>= 0``).
+    """
+
+    def __init__(self, times: np.ndarray, points: np.ndarray) -> None:
+        b, m = times.shape
+        times = times + 0.0  # no -0.0: the bit patterns of the keys must sort like the values
+        seg = np.diff(points, axis=1)
+        dt = np.diff(times, axis=1)
+        inv = 1.0 / np.where(dt > 0, dt, 1.0)  # velocity 0 on legs of zero duration
+        vel = np.zeros((b, m), dtype=complex)
+        vel.real[:, :-1] = np.where(dt > 0, seg[..., 0] * inv, 0.0)
+        vel.imag[:, :-1] = np.where(dt > 0, seg[..., 1] * inv, 0.0)
+        origin = np.empty((b, m), dtype=complex)
+        origin.real = points[..., 0]
+        origin.imag = points[..., 1]
+        origin -= times * vel
+        self.m = m
+        self.vel = vel.ravel()
+        self.origin = origin.ravel()
+        self.key_a = times.view(np.uint64) << _ONE
+        self.key_b = self.key_a | _ONE
+
+
+def pair_closest(legs: Legs, ra: np.ndarray, rb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Minimum distance and its time for trajectory pairs ``(ra[j], rb[j])``.
+
+    Returns
+    -------
+    d, t : ndarray, shape (len(ra),)
+    """
+    d = np.empty(len(ra))
+    t = np.empty(len(ra))
+    per = max(1, _DBLOCK // (2 * legs.m))
+    for r0 in range(0, len(ra), per):  # blocks of pairs: cache-sized temporaries
+        sl = slice(r0, r0 + per)
+        d[sl], t[sl] = _block_closest(legs, ra[sl], rb[sl])
+    return np.sqrt(d), t
+
+
+def _block_closest(legs: Legs, ra: np.ndarray, rb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    m = legs.m
+    width = 2 * m
+    key = np.empty((len(ra), width), dtype=np.uint64)
+    legs.key_a.take(ra, axis=0, out=key[:, :m], mode="clip")
+    legs.key_b.take(rb, axis=0, out=key[:, m:], mode="clip")
+    key.sort(axis=1, kind="stable")  # two sorted runs: a linear merge
+    from_a = (key & _ONE) == 0
+    key >>= _ONE
+    tau = key.view(np.float64)
+    passed_a = np.cumsum(from_a, axis=1)
+    passed_b = np.arange(1, width + 1) - passed_a
+    # leg of each robot at each merged breakpoint (every trajectory starts at t = 0, so both
+    # robots have passed a breakpoint from the first merged one on)
+    la = np.maximum(passed_a - 1, 0) + (ra * m)[:, None]
+    lb = np.maximum(passed_b - 1, 0) + (rb * m)[:, None]
+    e = legs.vel.take(la)
+    e -= legs.vel.take(lb)
+    e *= tau
+    e += legs.origin.take(la)
+    e -= legs.origin.take(lb)
+    e0 = e[:, :-1]
+    u = e[:, 1:] - e0
+    x0, y0, ux, uy = e0.real, e0.imag, u.real, u.imag
+    uu = ux * ux + uy * uy
+    s = x0 * ux
+    s += y0 * uy
+    np.negative(s, out=s)
+    s /= np.maximum(uu, 1e-300)  # uu == 0 only with s == 0
+    np.clip(s, 0.0, 1.0, out=s)
+    u *= s
+    u += e0
+    d = u.real * u.real
+    d += u.imag * u.imag
+    j = d.argmin(axis=1)
+    rows = np.arange(len(ra))
+    t0, t1 = tau[rows, j], tau[rows, j + 1]
+    return d[rows, j], t0 + s[rows, j] * (t1 - t0)
+
+
+def window_boxes(
+    times: np.ndarray, points: np.ndarray, h: float, n_win: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """Space boxes ``lo, hi`` ``(B, n_win, 2)`` of trajectories over windows ``[w h, (w+1) h]``."""
+    b, m = times.shape
+    edges = h * np.arange(n_win + 1)
+    pos = positions_at(times, points, edges)  # (B, W + 1, 2)
+    lo = np.minimum(pos[:, :-1], pos[:, 1:])
+    hi = np.maximum(pos[:, :-1], pos[:, 1:])
+    win = np.clip(np.floor(times / h).astype(np.int64), 0, n_win - 1)  # window of a breakpoint
+    flat = (np.arange(b)[:, None] * n_win + win).ravel()
+    lo2, hi2 = lo.reshape(-1, 2), hi.reshape(-1, 2)
+    pts = points.reshape(-1, 2)
+    np.minimum.at(lo2, flat, pts)
+    np.maximum.at(hi2, flat, pts)
+    return lo, hi
+
+
+def candidate_pairs(
+    times: np.ndarray, points: np.ndarray, n_rob: int, reach: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Flat trajectory pairs ``(ra < rb)`` of one individual that may come within ``reach``.
+
+    ``times``/``points`` hold ``N * n_rob`` trajectories, individual by individual. Every pair
+    whose closest approach is below ``reach`` is returned (conservative); others mostly not.
+    """
+    b = len(times)
+    n_ind = b // n_rob
+    if n_rob < 2 or b == 0:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    horizon = float(times[:, -1].max())
+    h = max(4.0 * reach, horizon / MAX_WINDOWS, 1e-12)
+    n_win = max(1, int(np.ceil(horizon / h)))
+    per = max(1, _BOX_BLOCK // (n_rob * n_win))
+    out_a, out_b = [], []
+    for i0 in range(0, n_ind, per):  # blocks of individuals: bounded memory
+        sl = slice(i0 * n_rob, min(n_ind, i0 + per) * n_rob)
+        a, c = _sweep(times[sl], points[sl], n_rob, reach, h, n_win)
+        out_a.append(a + sl.start)
+        out_b.append(c + sl.start)
+    return np.concatenate(out_a), np.concatenate(out_b)
+
+
+def _sweep(times, points, n_rob, reach, h, n_win):
+    lo, hi = window_boxes(times, points, h, n_win)
+    pad = 0.5 * reach + 1e-9 * (1.0 + float(np.abs(points).max()))
+    lo = lo.reshape(-1, 2) - pad
+    hi = hi.reshape(-1, 2) + pad
+    traj = np.repeat(np.arange(len(times)), n_win)  # trajectory of each box
+    group = (traj // n_rob) * n_win + np.tile(np.arange(n_win), len(times))
+    ax = int(np.argmin((hi - lo).sum(axis=0)))  # sweep along the thinner axis
+    other = 1 - ax
+    base = lo[:, ax].min()
+    span = float(hi[:, ax].max() - base) + 1.0
+    key_lo = (lo[:, ax] - base) + group * span
+    key_hi = (hi[:, ax] - base) + group * span
+    order = np.argsort(key_lo, kind="stable")
+    klo = key_lo[order]
+    end = np.searchsorted(klo, key_hi[order], side="right")
+    count = np.maximum(end - np.arange(len(order)) - 1, 0)
+    total = int(count.sum())
+    if total == 0:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    first = np.repeat(np.arange(len(order)), count)
+    step = np.arange(total) - np.repeat(np.cumsum(count) - count, count)
+    second = first + 1 + step
+    i, j = order[first], order[second]
+    ok = (lo[i, other] <= hi[j, other]) & (lo[j, other] <= hi[i, other])
+    ta, tb = traj[i[ok]], traj[j[ok]]
+    a, c = np.minimum(ta, tb), np.maximum(ta, tb)
+    code = np.unique(a * len(times) + c)
+    return code // len(times), code % len(times)

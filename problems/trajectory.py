@@ -1,0 +1,181 @@
+"""Timed trajectories: the one home of polyline lengths, schedules and positions over time.
+
+A robot moves at unit speed along a polyline of ``K`` points (start, waypoints, target). In the
+timed model it may also *wait*: a departure delay at its start and a wait at each interior
+waypoint. A trajectory is then a pair ``(times, points)`` of breakpoints: the robot is at
+``points[m]`` at time ``times[m]``, moves linearly between consecutive breakpoints, stays at
+``points[0]`` before ``times[0]`` and at ``points[-1]`` (its target) after ``times[-1]``.
+
+:func:`schedule` builds these breakpoints from polylines, delays and waits: every point ``j`` is
+visited over ``[times[2j], times[2j + 1]]`` (arrival, departure), so ``M = 2K``. Without delays
+and waits it returns the ``K`` points themselves with their arc lengths as times (the paper's
+model: everyone leaves at ``t = 0``). Both forms are accepted by every function here and by
+:func:`problems.geometry.min_sync_distance`.
+
+Every function is vectorised over leading axes (individuals, robots).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = [
+    "arc_lengths",
+    "arrival_times",
+    "polyline_lengths",
+    "positions_at",
+    "schedule",
+    "segment_lengths",
+]
+
+#: Element budget of the comparison blocks of :func:`positions_at`.
+_BLOCK = 1 << 20
+
+
+def segment_lengths(paths: np.ndarray) -> np.ndarray:
+    """Lengths of the segments of polylines, ``(..., K, 2) -> (..., K - 1)``.
+
+    Examples
+    --------
+    >>> segment_lengths(np.array([[0.0, 0.0], [3.0, 4.0], [3.0, 4.0]]))
+    array([5., 0.])
+    """
+    d = np.diff(np.asarray(paths, dtype=float), axis=-2)
+    return np.hypot(d[..., 0], d[..., 1])
+
+
+def polyline_lengths(paths: np.ndarray) -> np.ndarray:
+    """Total lengths of polylines, ``(..., K, 2) -> (...)``.
+
+    Examples
+    --------
+    >>> float(polyline_lengths(np.array([[0.0, 0.0], [3.0, 4.0], [3.0, 0.0]])))
+    9.0
+    """
+    return segment_lengths(paths).sum(axis=-1)
+
+
+def arc_lengths(paths: np.ndarray) -> np.ndarray:
+    """Cumulative arc length at every point, ``(..., K, 2) -> (..., K)`` (0 at the first point).
+
+    Examples
+    --------
+    >>> arc_lengths(np.array([[0.0, 0.0], [3.0, 4.0], [3.0, 0.0]]))
+    array([0., 5., 9.])
+    """
+    seg = segment_lengths(paths)
+    out = np.zeros(seg.shape[:-1] + (seg.shape[-1] + 1,))
+    np.cumsum(seg, axis=-1, out=out[..., 1:])
+    return out
+
+
+def schedule(
+    paths: np.ndarray, delays: np.ndarray | None = None, waits: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Breakpoints ``(times, points)`` of robots that move at unit speed and may wait.
+
+    Parameters
+    ----------
+    paths : array_like, shape (..., K, 2)
+        Polylines: start, interior waypoints, target.
+    delays : array_like, shape (...), optional
+        Departure delay of each robot at its start (``>= 0``).
+    waits : array_like, shape (..., K - 2), optional
+        Wait of each robot at each interior waypoint (``>= 0``).
+
+    Returns
+    -------
+    times : ndarray
+        ``(..., K)`` arc lengths when neither ``delays`` nor ``waits`` is given, else
+        ``(..., 2K)``: arrival and departure at each point, non-decreasing.
+    points : ndarray
+        ``(..., K, 2)`` (``paths``) or ``(..., 2K, 2)``: each point twice.
+
+    Raises
+    ------
+    ValueError
+        On a bad shape, or a negative or non-finite delay or wait.
+
+    Examples
+    --------
+    >>> t, p = schedule(np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 2.0]]), delays=0.5, waits=[1.0])
+    >>> t
+    array([0. , 0.5, 1.5, 2.5, 4.5, 4.5])
+    """
+    x = np.asarray(paths, dtype=float)
+    if x.ndim < 2 or x.shape[-1] != 2 or x.shape[-2] < 2:
+        raise ValueError(f"paths must have shape (..., K, 2) with K >= 2, got {x.shape}")
+    lead, k = x.shape[:-2], x.shape[-2]
+    if delays is None and waits is None:
+        return arc_lengths(x), x
+    dwell = np.zeros(lead + (k,))
+    for name, value, where in (("delays", delays, 0), ("waits", waits, slice(1, -1))):
+        if value is None:
+            continue
+        v = np.asarray(value, dtype=float)
+        want = lead if name == "delays" else lead + (k - 2,)
+        try:
+            dwell[..., where] = np.broadcast_to(v, want)
+        except ValueError:
+            raise ValueError(f"{name} must have shape {want}, got {v.shape}") from None
+        if not np.all(np.isfinite(v)) or np.any(v < 0):
+            raise ValueError(f"{name} must be finite and >= 0")
+    step = segment_lengths(x) + dwell[..., :-1]  # arrival at j-1 -> arrival at j
+    arrive = np.zeros(lead + (k,))
+    np.cumsum(step, axis=-1, out=arrive[..., 1:])
+    times = np.empty(lead + (2 * k,))
+    times[..., 0::2] = arrive
+    times[..., 1::2] = arrive + dwell
+    return times, np.repeat(x, 2, axis=-2)
+
+
+def arrival_times(times: np.ndarray) -> np.ndarray:
+    """Arrival time at the target of each trajectory, ``(..., M) -> (...)``."""
+    return np.asarray(times, dtype=float)[..., -1]
+
+
+def positions_at(times: np.ndarray, points: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Positions of trajectories at the times ``t``.
+
+    Parameters
+    ----------
+    times : array_like, shape (..., M)
+        Non-decreasing breakpoint times (see :func:`schedule`).
+    points : array_like, shape (..., M, 2)
+        Breakpoint positions.
+    t : array_like, shape (T,)
+        Query times; before ``times[..., 0]`` a robot is at its first point, after
+        ``times[..., -1]`` at its last.
+
+    Returns
+    -------
+    ndarray, shape (..., T, 2)
+
+    Examples
+    --------
+    >>> t, p = schedule(np.array([[0.0, 0.0], [2.0, 0.0]]), delays=1.0)
+    >>> positions_at(t, p, np.array([0.0, 1.0, 2.0, 9.0]))[:, 0]
+    array([0., 0., 1., 2.])
+    """
+    tb = np.asarray(times, dtype=float)
+    pb = np.asarray(points, dtype=float)
+    tq = np.asarray(t, dtype=float).ravel()
+    lead, m = tb.shape[:-1], tb.shape[-1]
+    tb2 = tb.reshape(-1, m)
+    pb2 = pb.reshape(-1, m, 2)
+    out = np.empty((len(tb2), len(tq), 2))
+    per = max(1, _BLOCK // max(1, len(tq) * m))
+    for r0 in range(0, len(tb2), per):  # blocks of trajectories, bounded memory
+        tr, pr = tb2[r0 : r0 + per], pb2[r0 : r0 + per]
+        # index of the last breakpoint at or before each query (clamped to a valid leg)
+        idx = (tr[:, None, :] <= tq[None, :, None]).sum(axis=2) - 1
+        np.clip(idx, 0, max(m - 2, 0), out=idx)
+        rows = np.arange(len(tr))[:, None]
+        nxt = np.minimum(idx + 1, m - 1)
+        t0, t1 = tr[rows, idx], tr[rows, nxt]
+        dt = t1 - t0
+        frac = np.where(dt > 0, (tq[None] - t0) / np.where(dt > 0, dt, 1.0), 0.0)
+        np.clip(frac, 0.0, 1.0, out=frac)
+        p0, p1 = pr[rows, idx], pr[rows, nxt]
+        out[r0 : r0 + per] = p0 + frac[..., None] * (p1 - p0)
+    return out.reshape(lead + (len(tq), 2))
