@@ -21,12 +21,19 @@ which is what ``opt``, ``res.X`` and ``res.F`` report. The archive is updated on
 with all of the cycle's candidates (halving the pruning work; the onlookers' guides come from the
 archive as it was at the start of the cycle). A batch never asks for more evaluations
 than an evaluation-limited termination has left: the last one is trimmed.
+
+An evaluation with a NaN or infinite objective or constraint value is invalid
+(:mod:`pymoo_abc.violation`): it loses every greedy selection and roulette, never enters the
+archive (which can therefore be empty, and then ``res.X``/``res.F`` are ``None``) and never
+guides a move. Their number is ``n_invalid``; a run that had any ends with one
+:class:`~pymoo_abc.violation.NonFiniteWarning`.
 """
 
 from __future__ import annotations
 
 import inspect
 import math
+import warnings
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -38,7 +45,7 @@ from pymoo.core.sampling import Sampling
 from pymoo.operators.sampling.rnd import FloatRandomSampling
 from pymoo.util.display.output import Output
 
-from pymoo_abc.archive import ParetoArchive
+from pymoo_abc.archive import ParetoArchive, empty_front
 from pymoo_abc.budget import max_evaluations
 from pymoo_abc.diversity import guide_probabilities, isolation
 from pymoo_abc.fitness import pareto_fitness, roulette, weighted_fitness
@@ -53,7 +60,7 @@ from pymoo_abc.search import (
     repair_bounds,
 )
 from pymoo_abc.selection import TIE_POLICIES, greedy_replace
-from pymoo_abc.violation import evaluated_arrays
+from pymoo_abc.violation import NonFiniteWarning, evaluated_arrays, n_invalid
 
 _ALGORITHM_KWARGS = frozenset(inspect.signature(Algorithm.__init__).parameters) - {"self", "kwargs"}
 
@@ -81,6 +88,52 @@ def _check_float(name: str, value: Any, low: float, high: float, low_open: bool 
         interval = f"{'(' if low_open else '['}{low}, {high}]"
         raise ValueError(f"{name}: expected a number in {interval}, got {value!r}")
     return v
+
+
+def _bounds(problem: Any) -> tuple[np.ndarray, np.ndarray]:
+    """The problem's bounds as ``(n_var,)`` arrays; ``ValueError`` unless finite with xl <= xu."""
+    xl, xu = problem.bounds()
+    if xl is None or xu is None:
+        raise ValueError("problem: AMOABC needs lower and upper bounds (xl, xu); it has none")
+    try:
+        xl = np.broadcast_to(np.asarray(xl, dtype=float), (problem.n_var,))
+        xu = np.broadcast_to(np.asarray(xu, dtype=float), (problem.n_var,))
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"problem: xl and xu must be numbers or arrays of {problem.n_var} numbers"
+        ) from None
+
+    def listing(idx: np.ndarray) -> str:
+        shown = ", ".join(f"{j} (xl={xl[j]:g}, xu={xu[j]:g})" for j in idx[:5])
+        return shown + (f" and {len(idx) - 5} more" if len(idx) > 5 else "")
+
+    bad = np.flatnonzero(~(np.isfinite(xl) & np.isfinite(xu)))
+    if len(bad):
+        raise ValueError(
+            "problem: AMOABC needs finite lower and upper bounds (its random sources and scouts "
+            f"are drawn inside them); variable {listing(bad)}"
+        )
+    bad = np.flatnonzero(xl > xu)
+    if len(bad):
+        raise ValueError(
+            f"problem: lower bound above upper bound (xl > xu) at variable {listing(bad)}"
+        )
+    return xl, xu
+
+
+def _check_sampling_X(X: Any) -> None:
+    """``ValueError`` naming the rows of the initial sources that are not finite numbers."""
+    try:
+        X = np.asarray(X, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError("sampling: AMOABC needs real-valued decision variables") from None
+    bad = np.flatnonzero(~np.isfinite(X.reshape(len(X), -1)).all(axis=1))
+    if len(bad):
+        rows = ", ".join(map(str, bad[:10])) + (", ..." if len(bad) > 10 else "")
+        raise ValueError(
+            f"sampling: NaN or infinite variables in {len(bad)} of the {len(X)} initial "
+            f"sources (rows {rows})"
+        )
 
 
 def _check_weights(weights: Any) -> np.ndarray | None:
@@ -117,7 +170,8 @@ class AMOABC(Algorithm):
         Most sources abandoned per cycle (paper: 1; 0 disables the scout phase).
     sampling : Sampling, Population or ndarray
         Initial food sources, as in pymoo's NSGA2; at least ``n_sources`` rows (extra rows are
-        ignored).
+        ignored). A source with a NaN or infinite variable is refused (``ValueError``); an
+        already evaluated one with NaN or infinite objectives or constraints counts as invalid.
     archive_size : int
         Bound on the external Pareto archive.
     phi : str, PhiRule or callable
@@ -256,6 +310,7 @@ class AMOABC(Algorithm):
         self._pending: list[tuple[Population, np.ndarray, np.ndarray, np.ndarray]] = []
         self._max_evals = math.inf
         self._guide_p: np.ndarray | None = None  # crowding guide weights, once per cycle
+        self.n_invalid = 0  # evaluations with a NaN or infinite objective or constraint
 
     # ------------------------------------------------------------------ hooks
 
@@ -265,11 +320,8 @@ class AMOABC(Algorithm):
                 f"weights: expected {problem.n_obj} weights (one per objective), "
                 f"got {len(self.weights)}"
             )
-        xl, xu = problem.bounds()
-        if xl is None or xu is None or not (np.all(np.isfinite(xl)) and np.all(np.isfinite(xu))):
-            raise ValueError("problem: AMOABC needs finite lower and upper bounds (xl, xu)")
-        self.xl = np.broadcast_to(np.asarray(xl, dtype=float), (problem.n_var,))
-        self.xu = np.broadcast_to(np.asarray(xu, dtype=float), (problem.n_var,))
+        self.xl, self.xu = _bounds(problem)
+        self.n_invalid = 0
         self.limit_ = self.limit if self.limit is not None else self.n_sources * problem.n_var
         self.dim_rate_ = auto_dim_rate(problem.n_var) if self.dim_rate == "auto" else self.dim_rate
         self._max_evals = max_evaluations(self.termination)
@@ -283,11 +335,14 @@ class AMOABC(Algorithm):
             raise ValueError(
                 f"sampling: gave {len(pop)} solutions, fewer than n_sources={self.n_sources}"
             )
-        return self._trim(pop[: self.n_sources])
+        pop = pop[: self.n_sources]
+        _check_sampling_X(pop.get("X"))
+        return self._trim(pop)
 
     def _initialize_advance(self, infills: Population | None = None, **kwargs: Any) -> None:
         self.pop = infills
         self._X, F, self._CV = evaluated_arrays(self.problem, infills)
+        self.n_invalid += n_invalid(self._CV)
         self._F = F if self.weights is None else (F @ self.weights)[:, None]
         self.trials = np.zeros(len(infills), dtype=int)
         self.pareto_archive = ParetoArchive(self.archive_size).add(infills, self._X, F, self._CV)
@@ -321,6 +376,7 @@ class AMOABC(Algorithm):
             )
         if len(infills):
             X, F_all, CV = self._arrays(infills)
+            self.n_invalid += n_invalid(CV)
             self._asked = None
             self._pending.append((infills, X, F_all, CV))
             F = F_all if self.weights is None else (F_all @ self.weights)[:, None]
@@ -368,7 +424,19 @@ class AMOABC(Algorithm):
         self.trials[stale] = 0
 
     def _set_optimum(self, **kwargs: Any) -> None:
-        self.opt = self.pareto_archive.pop
+        arch = self.pareto_archive
+        self.opt = arch.pop if len(arch) else empty_front(self.problem)
+
+    def _finalize(self) -> None:
+        if self.n_invalid:
+            n_eval = self.evaluator.n_eval
+            warnings.warn(
+                f"AMOABC: {self.n_invalid} of {n_eval} evaluations gave NaN or infinite "
+                "objectives or constraints; they were treated as infeasible and kept out of "
+                "the Pareto archive",
+                NonFiniteWarning,
+                stacklevel=2,
+            )
 
     # ---------------------------------------------------------------- helpers
 
@@ -410,9 +478,12 @@ class AMOABC(Algorithm):
             self._guide_p = guide_probabilities(self.pareto_archive.F)
         return self._guide_p
 
-    def _guides(self, n: int) -> np.ndarray:
+    def _guides(self, n: int) -> np.ndarray | None:
+        """``n`` guide positions, or ``None`` (no pull) while the archive is empty."""
         if self.weights is None:
             A = self.pareto_archive.X
+            if len(A) == 0:
+                return None
             if self.guide == "crowding" and self.pareto_archive.feasible:
                 return A[self.random_state.choice(len(A), size=n, p=self._guide_weights())]
             return A[self.random_state.integers(0, len(A), size=n)]
@@ -432,7 +503,8 @@ class AMOABC(Algorithm):
         guide = psi = None
         if self.guidance > 0:
             guide = self._guides(len(parents))
-            psi = rng.uniform(0.0, self.guidance, size=shape)
+            if guide is not None:
+                psi = rng.uniform(0.0, self.guidance, size=shape)
         V = neighbour_move(X, partner, phi, mask, guide, psi)
         return repair_bounds(V, X, self.xl, self.xu, self.repair, rng)
 

@@ -2,6 +2,9 @@
 
 Every evaluated batch is merged into the archive (:func:`update_archive`):
 
+0. drop the invalid solutions, those with a NaN or infinite objective or violation
+   (:func:`pymoo_abc.violation.mark_invalid`): they never enter, not even as the least
+   infeasible one, so the archive can be empty;
 1. keep the feasible solutions (if nothing feasible has been seen yet, the archive holds the one
    least infeasible solution, as pymoo's ``filter_optimum(least_infeasible=True)`` does);
 2. keep the non-dominated front (pymoo's ``NonDominatedSorting``);
@@ -22,6 +25,7 @@ set as re-sorting the merged pool but costs a few ``(n_new, n_archive)`` compari
 from __future__ import annotations
 
 import functools
+from typing import Any
 
 import numpy as np
 from pymoo.core.population import Population
@@ -32,6 +36,8 @@ from pymoo.operators.survival.rank_and_crowding.metrics import (
     get_crowding_function,
 )
 from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
+
+from pymoo_abc.violation import mark_invalid, population_arrays
 
 
 def _compare(P: np.ndarray, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -155,18 +161,21 @@ class ParetoArchive:
         if len(new) == 0:
             return self
         if X is None or F is None or CV is None:
-            X, F, CV = new.get("X", "F", "CV")
-            CV = np.where(new.get("feas"), 0.0, CV[:, 0])
-        F = np.asarray(F, dtype=float)
+            X, F, CV = population_arrays(new)
+        else:
+            X = np.asarray(X).reshape(len(new), -1)
+            F, CV = mark_invalid(F, CV)
         if self.F is None or not self.feasible:
             # (re)start from the pool: nothing feasible archived yet
             if self.F is not None:
                 new = Population.merge(self.pop, new)
                 X, F, CV = np.vstack([self.X, X]), np.vstack([self.F, F]), np.append(self.CV, CV)
             keep = select_archive(F, CV, self.max_size, self.crowding)
-            self.pop, self.X, self.F, self.CV = new[keep], X[keep], F[keep], CV[keep]
+            pop = new[keep] if len(keep) else Population.empty()
+            self.pop, self.X, self.F, self.CV = pop, X[keep], F[keep], CV[keep]
             return self
-        # incremental update of a feasible, non-dominated, duplicate-free archive
+        # incremental update of a feasible, non-dominated, duplicate-free archive (an invalid
+        # row has CV = inf, so it is not a candidate)
         rows = np.flatnonzero(CV <= 0)
         if len(rows) == 0:
             return self
@@ -196,6 +205,44 @@ class ParetoArchive:
         return self
 
 
+class EmptyFront(Population):
+    """An empty population whose ``get`` gives empty arrays of the right shapes and dtypes.
+
+    ``AMOABC.opt`` while nothing valid has been evaluated: pymoo's output and default
+    termination read ``opt.get("X")``, ``opt.get("F", "feas")`` ... and index with the result,
+    which fails on the shapeless float arrays an ordinary empty :class:`Population` gives.
+    ``len(opt) == 0``, so pymoo's ``result()`` reports ``X = F = None``. The constraint
+    violation (``"CV"``, ``"cv"``), which pymoo's constraint termination and display reduce
+    with ``min()``, is one row holding the largest float, "worse than anything evaluated"
+    (finite, so pymoo's differences of it stay finite).
+    """
+
+    def get(self, *args: str, to_numpy: bool = True, **kwargs: Any) -> Any:
+        widths = getattr(self, "widths", {})
+        out = []
+        for key in args:
+            if key.lower() in ("feas", "feasible"):
+                out.append(np.zeros(0, dtype=bool))
+            elif key.lower() == "cv":
+                out.append(np.full((1, 1), np.finfo(float).max))
+            else:
+                out.append(np.zeros((0, widths[key])) if key in widths else np.zeros(0))
+        return out[0] if len(out) == 1 else tuple(out)
+
+
+def empty_front(problem: Any) -> EmptyFront:
+    """An :class:`EmptyFront` shaped for ``problem`` (``X``, ``F``, ``G``, ``H``, ``CV``)."""
+    front = EmptyFront.empty()
+    front.widths = {
+        "X": int(problem.n_var),
+        "F": int(problem.n_obj),
+        "G": int(problem.n_ieq_constr),
+        "H": int(problem.n_eq_constr),
+        "CV": 1,
+    }
+    return front
+
+
 def select_archive(
     F: np.ndarray, CV: np.ndarray, max_size: int, crowding: str | None = None
 ) -> np.ndarray:
@@ -211,11 +258,20 @@ def select_archive(
         Bound on the archive size.
     crowding : str, optional
         Pruning measure, see :func:`truncate`.
+
+    Returns
+    -------
+    ndarray of int
+        The feasible non-dominated rows, or, if none is feasible, the least infeasible valid
+        row; empty when every row is invalid (a NaN or infinite objective or violation).
     """
-    F, CV = np.atleast_2d(np.asarray(F, dtype=float)), np.ravel(CV)
+    F, CV = mark_invalid(F, CV)
     feas = np.flatnonzero(CV <= 0)
     if len(feas) == 0:
-        return np.array([int(np.argmin(CV))])
+        valid = np.flatnonzero(np.isfinite(CV))
+        if len(valid) == 0:
+            return np.zeros(0, dtype=int)
+        return valid[[int(np.argmin(CV[valid]))]]
     Ff = F[feas]
     front = np.sort(NonDominatedSorting().do(Ff, only_non_dominated_front=True))
     _, first = np.unique(Ff[front], axis=0, return_index=True)
@@ -252,5 +308,6 @@ def update_archive(
     pool = new if archive is None or len(archive) == 0 else Population.merge(archive, new)
     if len(pool) == 0:
         return pool
-    CV = np.where(pool.get("feas"), 0.0, pool.get("CV")[:, 0])
-    return pool[select_archive(pool.get("F"), CV, max_size, crowding)]
+    _, F, CV = population_arrays(pool)
+    keep = select_archive(F, CV, max_size, crowding)
+    return pool[keep] if len(keep) else Population.empty()

@@ -11,12 +11,18 @@ non-dominated feasible sources, 1 for the next front, ...; the infeasible ones c
 feasible fronts, ordered by constraint violation), and the fitness is Eq. 5 of that rank,
 ``1 / (1 + rank)``. It is scale-free, cheap (one non-dominated sort of ``n_sources`` points) and
 sends more onlookers to the colony's current front.
+
+A source with a NaN or infinite objective or violation is invalid
+(:func:`pymoo_abc.violation.mark_invalid`): it counts as the most infeasible of all and gets the
+lowest fitness in both modes.
 """
 
 from __future__ import annotations
 
 import numpy as np
 from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
+
+from pymoo_abc.violation import mark_invalid
 
 
 def abc_fitness(cost: np.ndarray) -> np.ndarray:
@@ -33,7 +39,8 @@ def _cv_rank(CV: np.ndarray) -> np.ndarray:
 
 def weighted_fitness(cost: np.ndarray, CV: np.ndarray) -> np.ndarray:
     """Fitness in the weighted-sum mode (see the module docstring)."""
-    cost, CV = np.ravel(cost).astype(float), np.ravel(CV).astype(float)
+    cost, CV = mark_invalid(np.reshape(cost, (-1, 1)), CV)
+    cost = cost[:, 0]
     feas = CV <= 0
     fit = np.empty(len(cost))
     fit[feas] = abc_fitness(cost[feas])
@@ -45,7 +52,7 @@ def weighted_fitness(cost: np.ndarray, CV: np.ndarray) -> np.ndarray:
 
 def pareto_rank(F: np.ndarray, CV: np.ndarray) -> np.ndarray:
     """Constraint-domination rank of each row (feasible fronts first, then by violation)."""
-    F, CV = np.atleast_2d(F), np.ravel(CV)
+    F, CV = mark_invalid(F, CV)
     rank = np.empty(len(F), dtype=int)
     feas = np.flatnonzero(CV <= 0)
     n_fronts = 0

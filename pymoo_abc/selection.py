@@ -13,11 +13,17 @@ archive than the parent", :func:`pymoo_abc.diversity.isolation`). The candidate 
 the external archive in every case.
 An exact tie (same constraint violation and same objective vector) always takes the candidate,
 as the classic ABC rule "equal or better replaces" does, so the colony can drift on plateaus.
+
+A row with a NaN or infinite objective or violation is invalid
+(:func:`pymoo_abc.violation.mark_invalid`): its violation counts as ``+inf``, so it loses to
+every valid solution, and of two invalid ones the candidate is taken.
 """
 
 from __future__ import annotations
 
 import numpy as np
+
+from pymoo_abc.violation import mark_invalid
 
 TIE_POLICIES = ("keep", "replace", "random", "crowding")
 
@@ -32,7 +38,8 @@ def constraint_domination(
     F_a, F_b : ndarray, shape (n, n_obj)
         Objective vectors.
     CV_a, CV_b : ndarray, shape (n,)
-        Constraint violations (``<= 0`` is feasible).
+        Constraint violations (``<= 0`` is feasible). A row with a NaN or infinite objective
+        or violation is invalid and loses to every valid row (two invalid rows: ``0``).
 
     Returns
     -------
@@ -40,13 +47,13 @@ def constraint_domination(
         ``1`` where ``a`` dominates ``b``, ``-1`` where ``b`` dominates ``a``, ``0`` otherwise
         (mutually non-dominated or equal).
     """
-    F_a, F_b = np.atleast_2d(F_a), np.atleast_2d(F_b)
-    CV_a, CV_b = np.ravel(CV_a), np.ravel(CV_b)
+    F_a, CV_a = mark_invalid(F_a, CV_a)
+    F_b, CV_b = mark_invalid(F_b, CV_b)
     feas_a, feas_b = CV_a <= 0, CV_b <= 0
     a_le, b_le = np.all(F_a <= F_b, axis=1), np.all(F_b <= F_a, axis=1)
     a_lt, b_lt = np.any(F_a < F_b, axis=1), np.any(F_b < F_a, axis=1)
     pareto = np.where(a_le & a_lt, 1, np.where(b_le & b_lt, -1, 0))
-    by_cv = np.sign(CV_b - CV_a).astype(int)
+    by_cv = np.where(CV_a < CV_b, 1, np.where(CV_b < CV_a, -1, 0))  # inf == inf: 0
     rel = np.where(feas_a & feas_b, pareto, by_cv)
     return rel
 
@@ -82,8 +89,8 @@ def greedy_replace(
     """
     if on_tie not in TIE_POLICIES:
         raise ValueError(f"on_tie: expected one of {TIE_POLICIES}, got {on_tie!r}")
-    F_parent, F_cand = np.atleast_2d(F_parent), np.atleast_2d(F_cand)
-    CV_parent, CV_cand = np.ravel(CV_parent), np.ravel(CV_cand)
+    F_parent, CV_parent = mark_invalid(F_parent, CV_parent)
+    F_cand, CV_cand = mark_invalid(F_cand, CV_cand)
     # the relation of constraint_domination, in fewer passes: of two feasible rows the
     # candidate wins when it weakly dominates (dominance or an exact tie) and, by the policy,
     # when neither weakly dominates the other; otherwise the lower (or equal) violation wins

@@ -9,6 +9,13 @@ from ``G`` and ``H``, with pymoo's default rule (``Individual.default_config()``
 
 and an unconstrained problem costs nothing (``CV = 0``). The result is clipped at 0, as the
 algorithm only needs "how infeasible" (``0`` is feasible).
+
+**Invalid evaluations.** A row with a NaN or infinite objective or constraint value (``-inf``
+included: an objective that is "too good to be true" is not a result) is *invalid*: its
+violation is ``+inf``, the worst possible, and its objective row is NaN in the arrays the
+algorithm works on (:func:`mark_invalid`). Greedy selection, fitness and the archive then treat
+it as worse than every valid solution, and the archive never holds it. ``AMOABC`` counts these
+evaluations and warns once per run with a :class:`NonFiniteWarning`.
 """
 
 from __future__ import annotations
@@ -24,8 +31,59 @@ _EPS_IEQ = float(_CONFIG["cv_ieq"]["eps"])
 _EPS_EQ = float(_CONFIG["cv_eq"]["eps"])
 
 
+class NonFiniteWarning(RuntimeWarning):
+    """Evaluations gave NaN or infinite objectives or constraints (treated as invalid)."""
+
+
+def _nonfinite_rows(C: Any, n: int) -> np.ndarray:
+    if C is None or n == 0:
+        return np.zeros(n, dtype=bool)
+    C = np.asarray(C, dtype=float).reshape(n, -1)
+    return ~np.isfinite(C).all(axis=1)
+
+
+def mark_invalid(F: Any, CV: Any) -> tuple[np.ndarray, np.ndarray]:
+    """Objectives and violations with every invalid row marked (see the module docstring).
+
+    Parameters
+    ----------
+    F : array_like, shape (n, n_obj)
+        Objective vectors.
+    CV : array_like, shape (n,)
+        Constraint violations (``<= 0`` is feasible); NaN counts as invalid.
+
+    Returns
+    -------
+    F, CV : ndarray
+        Copies (only when something is invalid) in which each row with a non-finite objective
+        or violation has ``CV = inf`` and an all-NaN objective row. Valid rows are unchanged.
+
+    Examples
+    --------
+    >>> F, CV = mark_invalid([[1.0, 2.0], [np.nan, 0.0], [-np.inf, 1.0]], [0.0, 0.0, 0.5])
+    >>> CV.tolist()
+    [0.0, inf, inf]
+    >>> bool(np.isnan(F[1:]).all()), F[0].tolist()
+    (True, [1.0, 2.0])
+    """
+    F = np.atleast_2d(np.asarray(F, dtype=float))
+    CV = np.ravel(np.asarray(CV, dtype=float))
+    bad = ~np.isfinite(F).all(axis=1) | ~np.isfinite(CV)
+    if not bad.any():
+        return F, CV
+    F, CV = F.copy(), CV.copy()
+    F[bad] = np.nan
+    CV[bad] = np.inf
+    return F, CV
+
+
+def n_invalid(CV: np.ndarray) -> int:
+    """How many rows :func:`mark_invalid` marked (``CV = +inf``)."""
+    return int(np.count_nonzero(np.isposinf(CV)))
+
+
 def _part(C: Any, n: int, eps: float, absolute: bool) -> np.ndarray | float:
-    if C is None:
+    if C is None or n == 0:
         return 0.0
     C = np.asarray(C, dtype=float).reshape(n, -1)
     if C.shape[1] == 0:
@@ -54,10 +112,27 @@ def violation(G: Any, H: Any, n: int) -> np.ndarray:
     return np.maximum(cv, 0.0)
 
 
+def population_arrays(pop: Population) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``X``, ``F`` and the 1-D violation of ``pop`` from pymoo's own ``CV``, invalid rows marked.
+
+    For callers without a problem at hand (the functional archive); a row whose ``F``, ``CV``,
+    ``G`` or ``H`` is not all finite gets ``CV = inf`` and a NaN objective row.
+    """
+    X, F, CV, feas, G, H = pop.get("X", "F", "CV", "feas", "G", "H")
+    n = len(pop)
+    CV = np.where(np.ravel(feas), 0.0, np.asarray(CV, dtype=float).reshape(n, -1)[:, 0])
+    CV[_nonfinite_rows(G, n) | _nonfinite_rows(H, n)] = np.inf
+    F, CV = mark_invalid(np.asarray(F, dtype=float).reshape(n, -1), CV)
+    return np.asarray(X).reshape(n, -1), F, CV
+
+
 def evaluated_arrays(
     problem: Any, pop: Population, X: np.ndarray | None = None
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``X``, ``F`` and the 1-D violation of the evaluated ``pop``.
+    """``X``, ``F`` and the 1-D violation of the evaluated ``pop``, invalid rows marked.
+
+    A row whose objectives or constraint values (``G``, ``H``) are not all finite gets
+    ``CV = inf`` and a NaN objective row (:func:`mark_invalid`).
 
     Parameters
     ----------
@@ -76,6 +151,14 @@ def evaluated_arrays(
     values = values if isinstance(values, tuple) else (values,)
     if X is None:
         X, values = values[0], values[1:]
-    F = values[0]
-    CV = violation(values[1], values[2], len(pop)) if constrained else np.zeros(len(pop))
+    n = len(pop)
+    F = np.asarray(values[0], dtype=float).reshape(n, -1 if n else problem.n_obj)
+    if constrained:
+        G, H = values[1], values[2]
+        with np.errstate(invalid="ignore"):
+            CV = violation(G, H, n)
+        CV[_nonfinite_rows(G, n) | _nonfinite_rows(H, n)] = np.inf
+    else:
+        CV = np.zeros(n)
+    F, CV = mark_invalid(F, CV)
     return X, F, CV

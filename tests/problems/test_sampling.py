@@ -174,7 +174,7 @@ def test_parameter_errors(kw, match):
 
 
 def test_with_the_real_problem():
-    problem_mod = pytest.importorskip("problems.problem")
+    import problems.problem as problem_mod
     arena = load_arena("case2_three")
     problem = problem_mod.MultiRobotPathProblem(arena, n_waypoints=30)
     X = ReferencePathSampling().do(problem, 6, random_state=np.random.default_rng(0)).get("X")

@@ -90,8 +90,11 @@ def test_amoabc2_without_maximum_raises(term):
 def test_amoabc3_is_exactly_eqs_12_13():
     fitness = np.array([0.1, 0.2, 0.3])
     phi = AMOABC3Phi()(fake(fitness=fitness), (3, 2))
-    expected = 2 * np.exp(-0.6) - 1
-    assert np.all(phi == expected)  # no random term: one value for every bee and dimension
+    assert phi.shape == (3, 2)
+    assert np.all(phi == phi[0, 0])  # no random term: one value for every bee and dimension
+    # np.sum([.1, .2, .3]) is 0.6 up to rounding, and which rounding depends on numpy's
+    # summation (pairwise/SIMD): compare the formula at float precision, not bit for bit
+    np.testing.assert_allclose(phi[0, 0], 2 * np.exp(-0.6) - 1, rtol=1e-14, atol=0)
     big = AMOABC3Phi()(fake(fitness=np.ones(25)), (2, 2))
     assert np.allclose(big, 2 * np.exp(-25) - 1)
 
