@@ -13,8 +13,9 @@ part of ``arena.blocked`` (the inflated obstacles) ``line.intersection(part).len
 line.intersection(part.boundary).length`` (the length in the *open* interior, the quantity the
 constraint is defined with; the second call is what makes touching and running along an edge
 count 0).  The inter-robot distance is sampled: positions of all robots at ``N_T = 1000``
-uniform times over ``[0, makespan]`` (``np.interp``), minimum over robot pairs; that
-over-estimates the exact minimum by at most the sample spacing (relative speed <= 2).  The
+uniform times over ``[0, makespan]`` (``np.interp``), minimum per robot pair, summed into each
+robot's separation shortfall; that over-estimates each exact pair minimum by at most the sample
+spacing (relative speed <= 2).  The
 objectives are computed per individual with numpy.  A cheaper variant with the closed
 intersection only (``line.intersection(part).length``, wrong on edge-hugging paths) is timed
 too.
@@ -42,7 +43,7 @@ def naive_evaluate(problem: MultiRobotPathProblem, X: np.ndarray, closed_only: b
     boundaries = [part.boundary for part in parts]
     n_rob = arena.n_robots
     F = np.empty((len(X), len(problem.objectives)))
-    G = np.empty((len(X), n_rob + 1))
+    G = np.zeros((len(X), problem.n_ieq_constr))
     for n, x in enumerate(X):
         paths = problem.decode(x)[0]
         seg = np.linalg.norm(np.diff(paths, axis=1), axis=2)
@@ -67,11 +68,12 @@ def naive_evaluate(problem: MultiRobotPathProblem, X: np.ndarray, closed_only: b
                 for i in range(n_rob)
             ]
         )
-        d_min = np.inf
-        for a in range(n_rob):
+        for a in range(n_rob):  # per robot: summed shortfall against every other robot
             for b in range(a + 1, n_rob):
-                d_min = min(d_min, float(np.hypot(*(pos[a] - pos[b]).T).min()))
-        G[n, n_rob] = max(0.0, arena.min_separation - d_min)
+                d = float(np.hypot(*(pos[a] - pos[b]).T).min())
+                short = max(0.0, arena.min_separation - d)
+                G[n, n_rob + a] += short
+                G[n, n_rob + b] += short
         values = {"length": seg.sum(), "makespan": seg.sum(axis=1).max()}
         turn = 0.0
         for i in range(n_rob):
@@ -138,19 +140,21 @@ def side_by_side(quick: bool) -> None:
         Fv, Gv = vector_evaluate(problem, X)
         Fn, Gn = naive_evaluate(problem, X)
         spacing = problem.objectives.index("makespan")
-        h = Fv[:, spacing] / (N_T - 1)
-        gap = Gv[:, -1] - Gn[:, -1]  # exact d_min <= sampled d_min  =>  gap >= 0
-        g_diff = np.abs(Gv[:, :-1] - Gn[:, :-1]).max()
+        n_rob = problem.arena.n_robots
+        h = Fv[:, spacing] / (N_T - 1) * (n_rob - 1)  # per robot: one spacing per other robot
+        gap = (Gv[:, n_rob:] - Gn[:, n_rob:]).min(axis=1)  # exact d <= sampled d => gap >= 0
+        gap_max = (Gv[:, n_rob:] - Gn[:, n_rob:]).max(axis=1)
+        g_diff = np.abs(Gv[:, :n_rob] - Gn[:, :n_rob]).max()
         print(
             f"{'':>10} agreement: max |G obstacle columns diff| = {g_diff:.2e}, "
             f"max |F diff| = {np.abs(Fv - Fn).max():.2e}; separation column G_vec - G_naive "
-            f"in [{gap.min():.2e}, {gap.max():.2e}] (sampling bound [0, {h.max():.2e}]); "
-            f"infeasible (obstacles) {int((Gv[:, :-1] > 0).any(axis=1).sum())}/100, "
-            f"(robots) {int((Gv[:, -1] > 0).sum())}/100"
+            f"in [{gap.min():.2e}, {gap_max.max():.2e}] (sampling bound [0, {h.max():.2e}]); "
+            f"infeasible (obstacles) {int((Gv[:, :n_rob] > 0).any(axis=1).sum())}/100, "
+            f"(robots) {int((Gv[:, n_rob:] > 0).any(axis=1).sum())}/100"
         )
         if g_diff > 1e-9 or np.abs(Fv - Fn).max() > 1e-9 or gap.min() < -1e-12:
             raise SystemExit("the vectorised and the naive evaluator disagree")
-        if gap.max() > h.max() + 1e-12:
+        if gap_max.max() > h.max() + 1e-12:
             raise SystemExit("the sampled distance is off by more than its sampling bound")
 
 

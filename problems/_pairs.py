@@ -11,8 +11,8 @@ Exact kernel (:func:`pair_closest`)
     minimum norm has a closed form (clamped projection of the origin onto a segment).
 
 Broad phase (:func:`candidate_pairs`)
-    The time axis is cut into windows of length ``h`` (a few times the reach, at most 64
-    windows). A robot moves at most ``h`` per window at unit speed, so its space-time box over a
+    The time axis is cut into windows of length ``h`` (at least four times the reach, at most
+    16 windows). A robot moves at most ``h`` per window at unit speed, so its space-time box over a
     window (its positions at the window's ends and at its breakpoints inside) is small. Two
     robots can come within ``reach`` of each other only if their boxes of one window, each grown
     by ``reach / 2``, overlap. The boxes of every (individual, window) are swept along the axis
@@ -26,15 +26,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from .trajectory import positions_at
-
 _ONE = np.uint64(1)
 #: Element budget per block of pair rows times merged breakpoints in :func:`pair_closest`.
 _DBLOCK = 1 << 15
 #: Boxes per block of individuals in :func:`candidate_pairs` (bounds its memory).
 _BOX_BLOCK = 1 << 16
+#: Up to this many robot pairs per individual every pair is computed exactly (no broad phase).
+ALL_PAIRS_UP_TO = 28
 #: Most time windows of the broad phase.
-MAX_WINDOWS = 64
+MAX_WINDOWS = 16
 
 
 class Legs:
@@ -128,12 +128,26 @@ def window_boxes(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Space boxes ``lo, hi`` ``(B, n_win, 2)`` of trajectories over windows ``[w h, (w+1) h]``."""
     b, m = times.shape
-    edges = h * np.arange(n_win + 1)
-    pos = positions_at(times, points, edges)  # (B, W + 1, 2)
+    # window of each breakpoint; rows are sorted, so with a row offset the keys sort globally
+    win = np.clip(np.floor(times / h), 0, n_win + 1).astype(np.int64)
+    stride = n_win + 2
+    keys = (win + (np.arange(b) * stride)[:, None]).ravel()
+    q = np.arange(b)[:, None] * stride + np.arange(n_win + 1)  # the window edges w h
+    # leg containing each edge: the last breakpoint before it (clamped to a valid leg)
+    leg = np.searchsorted(keys, q.ravel(), side="left").reshape(b, n_win + 1) - 1
+    leg -= (np.arange(b) * m)[:, None]
+    np.clip(leg, 0, m - 2, out=leg)
+    rows = np.arange(b)[:, None]
+    t0, t1 = times[rows, leg], times[rows, leg + 1]
+    dt = t1 - t0
+    edge = h * np.arange(n_win + 1)
+    frac = np.clip((edge - t0) / np.where(dt > 0, dt, 1.0), 0.0, 1.0)
+    frac[dt <= 0] = 0.0
+    p0 = points[rows, leg]
+    pos = p0 + frac[..., None] * (points[rows, leg + 1] - p0)  # (B, W + 1, 2)
     lo = np.minimum(pos[:, :-1], pos[:, 1:])
     hi = np.maximum(pos[:, :-1], pos[:, 1:])
-    win = np.clip(np.floor(times / h).astype(np.int64), 0, n_win - 1)  # window of a breakpoint
-    flat = (np.arange(b)[:, None] * n_win + win).ravel()
+    flat = (np.minimum(win, n_win - 1) + (np.arange(b) * n_win)[:, None]).ravel()
     lo2, hi2 = lo.reshape(-1, 2), hi.reshape(-1, 2)
     pts = points.reshape(-1, 2)
     np.minimum.at(lo2, flat, pts)
@@ -153,6 +167,10 @@ def candidate_pairs(
     n_ind = b // n_rob
     if n_rob < 2 or b == 0:
         return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    if n_rob * (n_rob - 1) // 2 <= ALL_PAIRS_UP_TO:  # a handful of robots: all pairs is cheaper
+        ia, ib = np.triu_indices(n_rob, 1)
+        base = (np.arange(n_ind) * n_rob)[:, None]
+        return (base + ia).ravel(), (base + ib).ravel()
     horizon = float(times[:, -1].max())
     h = max(4.0 * reach, horizon / MAX_WINDOWS, 1e-12)
     n_win = max(1, int(np.ceil(horizon / h)))

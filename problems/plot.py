@@ -554,30 +554,39 @@ def plot_front(
 # ----------------------------------------------------------------------------------------------
 # animate
 # ----------------------------------------------------------------------------------------------
-def positions_at(paths: Sequence[np.ndarray], times: np.ndarray) -> np.ndarray:
-    """Robot positions at the given times, moving at unit speed and waiting at the target.
+def positions_at(
+    paths: Sequence[np.ndarray], times: np.ndarray, breakpoints: Sequence[np.ndarray] | None = None
+) -> np.ndarray:
+    """Robot positions at the given times.
 
     Parameters
     ----------
     paths : sequence of array_like
-        One ``(K_i, 2)`` polyline per robot.
+        One ``(K_i, 2)`` polyline per robot (or trajectory points, with ``breakpoints``).
     times : array_like
         Times ``(T,)``, from 0.
+    breakpoints : sequence of array_like, optional
+        The time of each point of each robot (timed trajectories,
+        :func:`problems.trajectory.schedule`); default: unit speed from ``t = 0``.
 
     Returns
     -------
     numpy.ndarray
-        Shape ``(T, n_robots, 2)``: robot ``r`` at time ``t`` is at arc length ``min(t, L_r)``
-        along its path (``L_r`` its length).
+        Shape ``(T, n_robots, 2)``; without ``breakpoints`` robot ``r`` at time ``t`` is at arc
+        length ``min(t, L_r)`` along its path (``L_r`` its length).
     """
-    times = np.asarray(times, dtype=float)
+    from .trajectory import positions_at as _positions
+    from .trajectory import schedule
+
+    times = np.asarray(times, dtype=float).ravel()
     out = np.empty((times.size, len(paths), 2))
-    for r, p in enumerate(paths):  # loop over robots only (a handful), vectorised over time
+    for r, p in enumerate(paths):  # robots may have different point counts: one call each
         p = np.asarray(p, dtype=float)
-        s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=1))])
-        t = np.clip(times, 0.0, s[-1])
-        out[:, r, 0] = np.interp(t, s, p[:, 0])
-        out[:, r, 1] = np.interp(t, s, p[:, 1])
+        if breakpoints is None:
+            t, x = schedule(p if len(p) > 1 else np.vstack([p, p]))
+        else:
+            t, x = np.asarray(breakpoints[r], dtype=float), p
+        out[:, r] = _positions(t, x, times)
     return out
 
 
@@ -596,12 +605,15 @@ def animate(
     show_time: bool = True,
     trail: bool = True,
     figsize: tuple[float, float] | None = None,
+    times: Any = None,
 ) -> Path:
     """Write a GIF of the robots moving along their paths in synchronised time.
 
     Every robot leaves its start at time 0 and moves at unit speed along its polyline; once it
     reaches its target it waits there. This is the motion the inter-robot constraint and the
-    ``makespan`` objective assume. Robots are drawn as discs of radius ``arena.robot_radius``
+    ``makespan`` objective assume. With ``times`` (the timed model) robots follow their
+    breakpoints instead: they wait at their start and at waypoints as scheduled. Robots are
+    drawn as discs of radius ``arena.robot_radius``
     (a dot when the radius is 0) over :func:`plot_arena` with the paths drawn faintly. Frames
     are drawn by matplotlib and written by Pillow as matplotlib's ``PillowWriter`` does (Pillow
     merges identical consecutive frames, so with ``show_time=False`` a GIF whose robots all
@@ -636,6 +648,9 @@ def animate(
         Draw the part of each path already travelled, in full colour.
     figsize : tuple of float, optional
         Figure size in inches; default: 5 inches high, as wide as the arena's aspect needs.
+    times : array_like or list of array_like, optional
+        Breakpoint times of each robot, one per point of ``paths`` (for instance
+        ``problem.trajectories(x)``: ``paths = points[0]``, ``times = times[0]``).
 
     Returns
     -------
@@ -659,16 +674,27 @@ def animate(
         raise ValueError(f"fps must be a positive integer, got {fps!r}")
     if not (np.isfinite(speed) and speed > 0):
         raise ValueError(f"speed must be positive, got {speed!r}")
+    from .trajectory import arc_lengths
+
     lines = _as_polylines(paths, int(arena.n_robots))
-    lengths = np.array([np.linalg.norm(np.diff(p, axis=0), axis=1).sum() for p in lines])
+    if times is None:
+        stamps = [arc_lengths(p) for p in lines]
+    else:
+        stamps = [np.asarray(t, dtype=float).ravel() for t in times]
+        if len(stamps) != len(lines) or any(
+            len(t) != len(p) or not np.all(np.isfinite(t)) or np.any(np.diff(t) < 0)
+            for t, p in zip(stamps, lines, strict=False)
+        ):
+            raise ValueError("times must give one finite, non-decreasing time per path point")
+    lengths = np.array([t[-1] for t in stamps])  # arrival times
     makespan = float(lengths.max()) if lengths.size else 0.0
     if n_frames is None:
         n_frames = int(min(max_frames, np.ceil(makespan * fps / speed) + 1))
         n_frames = max(n_frames, 2)
     elif not (isinstance(n_frames, (int, np.integer)) and n_frames >= 2):
         raise ValueError(f"n_frames must be an integer >= 2, got {n_frames!r}")
-    times = np.linspace(0.0, makespan, int(n_frames))
-    pos = positions_at(lines, times)
+    frame_times = np.linspace(0.0, makespan, int(n_frames))
+    pos = positions_at(lines, frame_times, stamps)
     cols = robot_colors(len(lines))
 
     fig, ax = plt.subplots(
@@ -721,13 +747,10 @@ def animate(
             bbox={"facecolor": "w", "alpha": 0.8, "edgecolor": "none"},
         )
 
-        cum = [
-            np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=1))])
-            for p in lines
-        ]
+        cum = stamps
 
         def update(frame: int) -> list[Any]:
-            t = times[frame]
+            t = frame_times[frame]
             for r, disc in enumerate(robots):
                 if radius > 0:
                     disc.set_center(pos[frame, r])

@@ -38,22 +38,10 @@ UNIT_REFERENCE_PREFIXES: tuple[str, ...] = ("zdt", "dtlz")
 MIN_WAYPOINTS = 6
 
 
-def _arena_api():
-    """Import the path-planning package lazily (core modules must not depend on it)."""
-    try:
-        import problems
-        from problems import MultiRobotPathProblem, list_arenas, load_arena, shortest_path
-    except ImportError as exc:  # pragma: no cover - only while the package is incomplete
-        raise CliError(f"the path-planning package `problems` is not available: {exc}") from None
-    return problems, MultiRobotPathProblem, list_arenas, load_arena, shortest_path
-
-
 def known_arenas() -> list[str]:
-    """Catalogue arena names, or an empty list when the catalogue is unavailable."""
-    try:
-        from problems import list_arenas
-    except ImportError:
-        return []
+    """Catalogue arena names."""
+    from problems import list_arenas
+
     return list(list_arenas())
 
 
@@ -64,7 +52,8 @@ def is_arena_file(name: str) -> bool:
 
 def load_arena_cli(name: str):
     """Load an arena by catalogue name or file path, turning every failure into a CliError."""
-    _, _, list_arenas, load_arena, _ = _arena_api()
+    from problems import list_arenas, load_arena
+
     if is_arena_file(name):
         if not os.path.isfile(name):
             raise CliError(f"arena file not found: {name}")
@@ -113,7 +102,7 @@ class ProblemSpec:
         Arena objectives (None: the arena's metadata, else ``("length", "smoothness")``).
     n_waypoints : int or None
         Interior waypoints per robot (None: :func:`default_waypoints`).
-    sampling_kind : {"detour", "reference", "random"}
+    sampling_kind : {"prioritized", "detour", "reference", "random"}
         Initial population of arena problems (see :meth:`sampling`); pymoo problems always
         use the algorithm's own (random) sampling.
     """
@@ -123,7 +112,7 @@ class ProblemSpec:
     source: str
     objectives: tuple[str, ...] | None = None
     n_waypoints: int | None = None
-    sampling_kind: str = "detour"
+    sampling_kind: str = "prioritized"
     _cache: dict = field(default_factory=dict, repr=False, compare=False)
 
     # -- construction ----------------------------------------------------------------------
@@ -138,16 +127,20 @@ class ProblemSpec:
             from pymoo.problems import get_problem
 
             return get_problem(self.source)
-        _, MultiRobotPathProblem, _, _, shortest = _arena_api()
+        from problems import MultiRobotPathProblem, shortest_path
+
         arena = load_arena_cli(self.source)
         objectives = self.objectives
         if objectives is None:
             objectives = tuple(arena.metadata.get("objectives", ("length", "smoothness")))
+        timing = arena.metadata.get("timing", "none")
         n_wp = self.n_waypoints
         try:
             if n_wp is None:
-                n_wp = default_waypoints(arena, shortest)
-            return MultiRobotPathProblem(arena, n_waypoints=n_wp, objectives=tuple(objectives))
+                n_wp = default_waypoints(arena, shortest_path)
+            return MultiRobotPathProblem(
+                arena, n_waypoints=n_wp, objectives=tuple(objectives), timing=timing
+            )
         except ValueError as exc:
             raise CliError(f"problem {self.name}: {exc}") from None
 
@@ -159,21 +152,24 @@ class ProblemSpec:
     def sampling(self):
         """Initial sampling shared by every algorithm on this problem (None: the algorithm's own).
 
-        Arena problems, for every algorithm alike: ``"detour"`` (default)
-        :class:`~pymoo_abc.cli.seeding.DetourSampling` — exact shortest paths, detours around
-        the robots' meetings and perturbations; ``"reference"``
-        :class:`problems.ReferencePathSampling`; ``"random"`` the algorithm's own uniform
-        sampling. pymoo problems use the algorithm's own sampling.
+        Arena problems, for every algorithm alike: ``"prioritized"`` (default)
+        :class:`problems.PrioritizedSampling` — prioritized planning (exact shortest paths,
+        the smallest waits and short detours that keep each robot clear of those planned
+        before it) and perturbations of that plan; ``"detour"``
+        :class:`problems.DetourSampling` — exact shortest paths, detours around the robots'
+        meetings and perturbations; ``"reference"`` :class:`problems.ReferencePathSampling`;
+        ``"random"`` the algorithm's own uniform sampling. pymoo problems use the algorithm's
+        own sampling.
         """
         if not self.is_arena or self.sampling_kind == "random":
             return None
-        if self.sampling_kind == "reference":
-            from problems import ReferencePathSampling
+        import problems
 
-            return ReferencePathSampling()
-        from .seeding import DetourSampling
-
-        return DetourSampling()
+        return {
+            "prioritized": problems.PrioritizedSampling,
+            "detour": problems.DetourSampling,
+            "reference": problems.ReferencePathSampling,
+        }[self.sampling_kind]()
 
     # -- judging ---------------------------------------------------------------------------
     def pareto_front(self) -> np.ndarray | None:
@@ -199,14 +195,14 @@ def known_problems() -> list[str]:
 
 
 #: Initial populations offered for arena problems (see :meth:`ProblemSpec.sampling`).
-SAMPLINGS = ("detour", "reference", "random")
+SAMPLINGS = ("prioritized", "detour", "reference", "random")
 
 
 def get_problem_spec(
     name: str,
     objectives: tuple[str, ...] | None = None,
     n_waypoints: int | None = None,
-    sampling: str = "detour",
+    sampling: str = "prioritized",
 ) -> ProblemSpec:
     """Resolve a problem name (catalogue arena, arena file or pymoo test problem).
 

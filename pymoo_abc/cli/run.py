@@ -56,7 +56,7 @@ class Task:
     n_waypoints: int | None = None
     checkpoints: int = N_CHECKPOINTS
     name: str | None = None
-    sampling: str = "detour"
+    sampling: str = "prioritized"
     n_gen: int | None = None
     options: dict = field(default_factory=dict)
 

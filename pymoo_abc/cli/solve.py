@@ -2,19 +2,28 @@
 
 The defaults (``amoabc``, :data:`DEFAULT_N_EVAL` evaluations, waypoints from
 :func:`~pymoo_abc.cli.registry.default_waypoints`, every algorithm started from
-:class:`problems.ReferencePathSampling`) were chosen so that on each of the paper's four arenas
+:class:`problems.PrioritizedSampling`) were chosen so that on each of the paper's four arenas
 the command takes under 10 s on a 2-core machine and its shortest solution is collision-free and
-within 1 % of the sum of the exact per-robot shortest lengths.
+within 1 % of the sum of the exact per-robot shortest lengths. Arenas whose metadata asks for
+``timing = "waits"`` (the crowded catalogue) are solved in the timed model, where robots may
+wait as well as detour.
+
+When nothing found is collision-free the command still reports: the least infeasible solution,
+the robot pairs that still conflict and when, its JSON (``"feasible": false``) and its plot, and
+exit status 1.
 """
 
 from __future__ import annotations
 
 import json
+import os
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
+
+from problems.trajectory import polyline_lengths
 
 from .errors import CliError
 from .fronts import evaluate_original, feasible_front
@@ -24,22 +33,29 @@ DEFAULT_N_EVAL = 3000
 DEFAULT_SEED = 1
 GIF_FRAMES = 40
 GIF_FPS = 8
+#: Conflicting pairs listed when nothing is collision-free.
+MAX_CONFLICTS_SHOWN = 10
 
 
 def robot_lengths(paths: np.ndarray) -> np.ndarray:
     """Per-robot polyline lengths, ``(N, R, K, 2) -> (N, R)``."""
-    seg = np.diff(paths, axis=2)
-    return np.hypot(seg[..., 0], seg[..., 1]).sum(axis=2)
+    return polyline_lengths(paths)
 
 
 def _check_output(path: str | None, suffix: str, option: str) -> Path | None:
+    """The output path, checked before any work: suffix, folder exists and is writable."""
     if path is None:
         return None
     p = Path(path)
+    if p.is_dir():
+        raise CliError(f"{option} {path}: is a directory")
     if p.suffix.lower() != suffix:
         raise CliError(f"{option} {path}: the file name must end in {suffix}")
-    if not p.parent.is_dir():
-        raise CliError(f"{option} {path}: directory {p.parent} does not exist")
+    parent = p.parent if str(p.parent) else Path(".")
+    if not parent.is_dir():
+        raise CliError(f"{option} {path}: directory {parent} does not exist")
+    if not os.access(parent, os.W_OK | os.X_OK) or (p.exists() and not os.access(p, os.W_OK)):
+        raise CliError(f"{option} {path}: not writable")
     return p
 
 
@@ -50,20 +66,121 @@ def _pick_rows(n: int, rows: int) -> np.ndarray:
 
 
 def front_table(problem, F: np.ndarray, paths: np.ndarray, rows: int) -> str:
-    """A plain-text table of the front, sorted by the first objective."""
+    """A plain-text table of the front (per-robot lengths for up to 6 robots)."""
     ref = problem.reference_lengths()
     lengths = robot_lengths(paths)
     gap = (lengths.sum(axis=1) - ref.sum()) / ref.sum() * 100.0
     names = list(problem.objectives)
-    head = ["#"] + names + [f"L{i + 1}" for i in range(problem.arena.n_robots)] + ["gap %"]
+    per_robot = problem.arena.n_robots <= 6
+    extra = [f"L{i + 1}" for i in range(problem.arena.n_robots)] if per_robot else ["longest"]
+    head = ["#"] + names + extra + ["gap %"]
     body = []
     for i in _pick_rows(len(F), rows):
-        cells = [str(i)] + [f"{v:.4f}" for v in F[i]] + [f"{v:.3f}" for v in lengths[i]]
+        cols = lengths[i] if per_robot else lengths[i].max(keepdims=True)
+        cells = [str(i)] + [f"{v:.4f}" for v in F[i]] + [f"{v:.3f}" for v in cols]
         body.append(cells + [f"{gap[i]:.2f}"])
-    body.append(["exact"] + ["" for _ in names] + [f"{v:.3f}" for v in ref] + ["0.00"])
+    exact = ref if per_robot else ref.max(keepdims=True)
+    body.append(["exact"] + ["" for _ in names] + [f"{v:.3f}" for v in exact] + ["0.00"])
     widths = [max(len(r[c]) for r in [head] + body) for c in range(len(head))]
     fmt = "  ".join(f"{{:>{w}}}" for w in widths)
     return "\n".join(fmt.format(*r) for r in [head] + body)
+
+
+def conflicts(problem, x: np.ndarray) -> list[str]:
+    """What keeps one solution from being collision-free, one line each."""
+    from problems.geometry import close_pairs
+
+    G = problem.evaluate(np.atleast_2d(x), return_values_of=["G"])[0]
+    lines = [
+        f"robot {r}: {G[r]:.4g} of its path inside obstacles"
+        for r in np.flatnonzero(G[: problem.arena.n_robots] > 0)
+    ]
+    sep = problem.arena.min_separation
+    if problem.arena.n_robots > 1 and sep > 0:
+        times, points = problem.trajectories(x)
+        pairs = close_pairs(points, sep, times)
+        lines += [
+            f"robots {a} and {b}: {d:.4g} apart at t = {t:.3f} (min_separation {sep:g})"
+            for a, b, d, t in zip(pairs.a, pairs.b, pairs.distance, pairs.time, strict=True)
+        ]
+    return lines
+
+
+def _candidates(res, penalised: bool, n_var: int) -> np.ndarray:
+    """Decision vectors to judge: the result's optimum (and population when penalised or
+    when the optimum is empty)."""
+    parts = [res.opt.get("X")] if res.opt is not None and len(res.opt) else []
+    if (penalised or not parts) and res.pop is not None and len(res.pop):
+        parts.append(res.pop.get("X"))
+    X = np.vstack(parts) if parts else np.empty((0, n_var))
+    return X[np.all(np.isfinite(X), axis=1)]
+
+
+def _document(name, algorithm, seed, n_eval, problem, sampling, ref, seconds, sol) -> dict:
+    """The JSON written by ``--json``."""
+    X, F, CV, paths, lengths, feasible, notes = sol
+    delays, waits = problem.decode_timing(X)
+    times, _ = problem.trajectories(X)
+    out = []
+    for i in range(len(F)):
+        entry = {
+            "F": [float(v) for v in F[i]],
+            "CV": float(CV[i]),
+            "lengths": [float(v) for v in lengths[i]],
+            "arrival_times": [float(v) for v in times[i, :, -1]],
+            "paths": paths[i].tolist(),
+        }
+        if delays is not None:
+            entry["delays"] = delays[i].tolist()
+        if waits is not None:
+            entry["waits"] = waits[i].tolist()
+        out.append(entry)
+    return {
+        "arena": name,
+        "algorithm": algorithm,
+        "seed": seed,
+        "n_eval": n_eval,
+        "objectives": list(problem.objectives),
+        "timing": problem.timing,
+        "robot_radius": float(problem.arena.robot_radius),
+        "clearance": float(problem.arena.clearance),
+        "n_waypoints": int(problem.n_waypoints),
+        "sampling": sampling,
+        "reference_lengths": [float(v) for v in ref],
+        "seconds": seconds,
+        "feasible": bool(feasible),
+        "conflicts": notes,
+        "solutions": out,
+    }
+
+
+def _figures(problem, name, sol, ppath, gpath) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from problems import animate, plot_arena, plot_front
+
+    X, F, _, paths, _, feasible, _ = sol
+    if ppath is not None:
+        if problem.n_obj >= 2 and len(F) >= 2:
+            fig = plot_front(problem, F, X).figure
+        else:
+            ax = plot_arena(problem.arena, paths=list(paths[0]))
+            what = "shortest solution" if feasible else "least infeasible solution"
+            ax.set_title(f"{name}: {what}")
+            fig = ax.figure
+        fig.savefig(ppath, dpi=110, bbox_inches="tight")
+        plt.close(fig)
+    if gpath is not None:
+        times, points = problem.trajectories(X[0])
+        # GIF_FRAMES frames over the makespan whatever its length: a few seconds to write
+        animate(
+            problem.arena, list(points[0]), gpath, fps=GIF_FPS, n_frames=GIF_FRAMES,
+            times=list(times[0]),
+        )  # fmt: skip
+        plt.close("all")
 
 
 def solve(
@@ -78,7 +195,7 @@ def solve(
     gif_path: str | None = None,
     rows: int = 10,
     stream=None,
-    sampling: str = "detour",
+    sampling: str = "prioritized",
 ) -> int:
     """Solve an arena and report the front.
 
@@ -95,12 +212,12 @@ def solve(
     n_waypoints : int, optional
         Interior waypoints per robot.
     json_path, plot_path, gif_path : str, optional
-        Outputs (``.json``, ``.png``, ``.gif``).
+        Outputs (``.json``, ``.png``, ``.gif``), checked before the run.
     rows : int
         Front rows printed (0: all).
     stream : file-like, optional
         Where the table goes (default stdout).
-    sampling : {"detour", "reference", "random"}
+    sampling : {"prioritized", "detour", "reference", "random"}
         Initial population (:meth:`~pymoo_abc.cli.registry.ProblemSpec.sampling`).
 
     Returns
@@ -108,6 +225,8 @@ def solve(
     int
         0, or 1 when no collision-free solution was found.
     """
+    from pymoo.optimize import minimize
+
     from .registry import get_algorithm_spec, load_arena_cli
     from .run import Task, build
 
@@ -120,7 +239,6 @@ def solve(
     name = arena_obj.name or Path(arena).stem
     task = Task(arena, algorithm, seed, n_eval, None, objectives, n_waypoints, checkpoints=0)
     task.sampling = sampling
-    from pymoo.optimize import minimize
 
     t0 = time.perf_counter()
     problem, seen, algo, _, penalised = build(task)
@@ -130,79 +248,60 @@ def solve(
         raise CliError(f"arena {name}: {exc}") from None
     res = minimize(seen, algo, ("n_eval", n_eval), seed=seed, copy_algorithm=False)
     seconds = time.perf_counter() - t0
+    used = int(res.algorithm.evaluator.n_eval)
 
-    # candidates: the final archive/opt, plus the population for penalised runs
-    parts = [res.opt.get("X")] if res.opt is not None and len(res.opt) else []
-    if penalised and res.pop is not None:
-        parts.append(res.pop.get("X"))
-    X = np.vstack(parts)
+    X = _candidates(res, penalised, problem.n_var)
+    if len(X) == 0:
+        raise CliError(f"arena {name}: the run produced no solution to report")
     F, CV = evaluate_original(problem, X)
     keep = feasible_front(F, CV)
     feasible = len(keep) > 0
     if not feasible:  # report the least infeasible solution, as pymoo does
-        keep = np.array([int(np.argmin(CV))])
+        keep = np.array([int(np.nanargmin(np.where(np.isfinite(CV), CV, np.inf)))])
     X, F, CV = X[keep], F[keep], CV[keep]
     paths = problem.decode(X)
     lengths = robot_lengths(paths)
     order = np.argsort(lengths.sum(axis=1), kind="stable")  # shortest first
     X, F, CV, paths, lengths = X[order], F[order], CV[order], paths[order], lengths[order]
+    notes = [] if feasible else conflicts(problem, X[0])
+    sol = (X, F, CV, paths, lengths, feasible, notes)
 
     gap = (lengths[0].sum() - ref.sum()) / ref.sum() * 100.0
+    arrival = problem.trajectories(X)[0][..., -1].max(axis=1)
     print(
-        f"{name}: {algorithm}, seed {seed}, {int(res.algorithm.evaluator.n_eval)} evaluations, "
-        f"{seconds:.1f} s, {problem.arena.n_robots} robots x {problem.n_waypoints} waypoints; "
+        f"{name}: {algorithm}, seed {seed}, {used} evaluations, {seconds:.1f} s, "
+        f"{problem.arena.n_robots} robots x {problem.n_waypoints} waypoints"
+        f"{'' if problem.timing == 'none' else f', timing {problem.timing}'}; "
         f"{len(F)} {'solutions on the front' if feasible else 'solution, NOT collision-free'}",
         file=stream,
     )
     print(front_table(problem, F, paths, rows), file=stream)
     print(
         f"shortest solution: total length {lengths[0].sum():.4f}, exact {ref.sum():.4f}, "
-        f"gap {gap:.2f} %, {'collision-free' if feasible else f'CV {CV[0]:.4g}'}",
+        f"gap {gap:.2f} %, makespan {arrival[0]:.4f} (longest exact path {ref.max():.4f}), "
+        f"{'collision-free' if feasible else f'CV {CV[0]:.4g}'}",
         file=stream,
     )
+    if feasible:
+        j = int(np.argmin(arrival))
+        print(
+            f"fastest solution: makespan {arrival[j]:.4f} = {arrival[j] / ref.max():.3f} x the "
+            f"longest exact path, total length gap "
+            f"{(lengths[j].sum() - ref.sum()) / ref.sum() * 100.0:.2f} %",
+            file=stream,
+        )
+    else:
+        print("still in conflict:", file=stream)
+        for line in notes[:MAX_CONFLICTS_SHOWN]:
+            print(f"  {line}", file=stream)
+        if len(notes) > MAX_CONFLICTS_SHOWN:
+            print(f"  ... and {len(notes) - MAX_CONFLICTS_SHOWN} more", file=stream)
     if jpath is not None:
-        doc = {
-            "arena": name,
-            "algorithm": algorithm,
-            "seed": seed,
-            "n_eval": int(res.algorithm.evaluator.n_eval),
-            "objectives": list(problem.objectives),
-            "robot_radius": float(problem.arena.robot_radius),
-            "clearance": float(problem.arena.clearance),
-            "n_waypoints": int(problem.n_waypoints),
-            "sampling": sampling,
-            "reference_lengths": [float(v) for v in ref],
-            "seconds": seconds,
-            "solutions": [
-                {
-                    "F": [float(v) for v in F[i]],
-                    "CV": float(CV[i]),
-                    "lengths": [float(v) for v in lengths[i]],
-                    "paths": paths[i].tolist(),
-                }
-                for i in range(len(F))
-            ],
-        }
+        doc = _document(name, algorithm, seed, used, problem, sampling, ref, seconds, sol)
         jpath.write_text(json.dumps(doc, indent=1) + "\n")
     if ppath is not None or gpath is not None:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        from problems import animate, plot_arena, plot_front
-
-        if ppath is not None:
-            if problem.n_obj >= 2 and len(F) >= 2:
-                fig = plot_front(problem, F, X).figure
-            else:
-                ax = plot_arena(problem.arena, paths=list(paths[0]))
-                ax.set_title(f"{name}: shortest solution")
-                fig = ax.figure
-            fig.savefig(ppath, dpi=110, bbox_inches="tight")
-            plt.close(fig)
-        if gpath is not None:
-            # GIF_FRAMES frames over the makespan whatever its length: a few seconds to write
-            animate(problem.arena, list(paths[0]), gpath, fps=GIF_FPS, n_frames=GIF_FRAMES)
-            plt.close("all")
+        _figures(problem, name, sol, ppath, gpath)
+    written = [str(p) for p in (jpath, ppath, gpath) if p is not None]
+    if written:
+        print(f"wrote {', '.join(written)}", file=stream)
     return 0 if feasible else 1

@@ -77,3 +77,36 @@ def test_solve_is_reproducible_from_its_seed(run_cli, tmp_path):
     run_cli("solve", "case3", "--n-eval", "300", "--json", b)
     fa, fb = (json.loads(p.read_text())["solutions"] for p in (a, b))
     assert [s["F"] for s in fa] == [s["F"] for s in fb]
+
+
+def test_solve_reports_the_least_infeasible_solution_and_exits_1(run_cli, tmp_path):
+    """A uniform random start and a tiny budget on ten crossing robots: nothing collision-free."""
+    out, png = tmp_path / "f.json", tmp_path / "f.png"
+    status, stdout, err = run_cli(
+        "solve", "crossing10", "--sampling", "random", "--n-eval", "100", "--json", out,
+        "--plot", png,
+    )  # fmt: skip
+    assert status == 1, err
+    assert "NOT collision-free" in stdout and "still in conflict:" in stdout
+    doc = json.loads(out.read_text())
+    assert doc["feasible"] is False and len(doc["solutions"]) == 1
+    assert doc["solutions"][0]["CV"] > 0
+    assert doc["conflicts"] and any("robots" in c or "robot" in c for c in doc["conflicts"])
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert f"wrote {out}, {png}" in stdout
+
+
+def test_solve_checks_its_outputs_before_the_run(run_cli, tmp_path, monkeypatch):
+    status, _, err = run_cli("solve", "case1", "--json", tmp_path)
+    assert status == 2 and "is a directory" in err
+    status, _, err = run_cli("solve", "case1", "--plot", tmp_path / "nowhere" / "f.png")
+    assert status == 2 and "does not exist" in err
+    # a folder the user may not write to (simulated: the tests may run as root)
+    import os
+
+    real = os.access
+    monkeypatch.setattr(
+        os, "access", lambda p, mode: False if str(p) == str(tmp_path) else real(p, mode)
+    )
+    status, _, err = run_cli("solve", "case1", "--gif", tmp_path / "a.gif")
+    assert status == 2 and "not writable" in err

@@ -377,6 +377,31 @@ def test_shortfall_three_robots_one_point():
 @given(seed=st.integers(0, 10_000), timed=st.booleans())
 def test_broad_phase_misses_nothing(seed, timed):
     """separation_shortfall (broad phase + exact pairs) equals the all-pairs computation."""
+    import problems._pairs as pairs_mod
+
+    old, pairs_mod.ALL_PAIRS_UP_TO = pairs_mod.ALL_PAIRS_UP_TO, 0  # force the broad phase
+    try:
+        _check_against_all_pairs(seed, timed)
+    finally:
+        pairs_mod.ALL_PAIRS_UP_TO = old
+
+
+def test_broad_phase_culls_robots_that_stay_apart():
+    """Robots in separate lanes: the broad phase hands no pair to the exact kernel."""
+    from problems._pairs import candidate_pairs
+    from problems.geometry import _flat
+
+    paths = lanes(40)[None].repeat(3, axis=0)
+    t, x = _flat(paths, None)
+    ra, rb = candidate_pairs(t, x, 40, 0.5)
+    assert len(ra) == 0
+    paths[1, 7] = paths[1, 8][::-1]  # individual 1: robot 7 now drives head-on into robot 8
+    t, x = _flat(paths, None)
+    ra, rb = candidate_pairs(t, x, 40, 0.5)
+    assert list(zip(ra // 40, ra % 40, rb % 40, strict=True)) == [(1, 7, 8)]
+
+
+def _check_against_all_pairs(seed, timed):
     rng = np.random.default_rng(seed)
     n, r, k = 3, int(rng.integers(2, 9)), int(rng.integers(2, 6))
     paths = rng.uniform(0, 10, (n, r, k, 2))
