@@ -43,10 +43,11 @@ from typing import Any
 
 import numpy as np
 import shapely
-from shapely.geometry import MultiPolygon, Point, Polygon
+from scipy.spatial import cKDTree
+from shapely.geometry import MultiPolygon, Polygon
 from shapely.ops import unary_union
 
-__all__ = ["Arena", "INFLATION_SIDES", "INFLATION_FACTOR", "inflate"]
+__all__ = ["Arena", "INFLATION_SIDES", "INFLATION_FACTOR", "MAX_COORDINATE", "inflate"]
 
 #: Number of sides of the regular polygon that circumscribes the robot disc.
 INFLATION_SIDES = 32
@@ -62,7 +63,41 @@ def _fmt(p: Sequence[float]) -> str:
     return f"({p[0]:g}, {p[1]:g})"
 
 
+#: Largest coordinate magnitude accepted for the bounds and the obstacle vertices.
+MAX_COORDINATE = 1e12
+
+_NUMBER = object()  # sentinel: "no offending leaf found"
+
+
+def _non_number(value: Any) -> Any:
+    """Return the first leaf of nested lists/tuples/arrays that is a bool or a string.
+
+    Returns the sentinel ``_NUMBER`` when every leaf may be a number (other non-numbers, e.g.
+    None, are left to the conversion with ``float``).
+    """
+    if isinstance(value, np.ndarray):
+        if value.dtype.kind in "iuf":
+            return _NUMBER
+        if value.dtype.kind != "O":
+            return value.flat[0].item() if value.size else _NUMBER
+        value = value.tolist()
+    if isinstance(value, (bool, np.bool_, str, bytes)):
+        return value
+    if isinstance(value, (list, tuple)):
+        for x in value:
+            bad = _non_number(x)
+            if bad is not _NUMBER:
+                return bad
+    return _NUMBER
+
+
+def _kind(value: Any) -> str:
+    return f"{type(value).__name__} {value!r}"
+
+
 def _finite_float(value: Any, what: str) -> float:
+    if isinstance(value, (bool, np.bool_, str, bytes)):
+        raise ValueError(f"{what} must be a number, got {_kind(value)}")
     try:
         out = float(value)
     except (TypeError, ValueError):
@@ -70,6 +105,171 @@ def _finite_float(value: Any, what: str) -> float:
     if not math.isfinite(out):
         raise ValueError(f"{what} must be finite, got {out!r}")
     return out
+
+
+def _length(value: Any, what: str, diagonal: float) -> float:
+    """A finite length in ``[0, diagonal]`` (a larger radius or clearance leaves no room)."""
+    out = _finite_float(value, what)
+    if out < 0:
+        raise ValueError(f"{what} must be >= 0, got {out:g}")
+    if out > diagonal:
+        raise ValueError(
+            f"{what} must be at most the diagonal of the bounds ({diagonal:g}), got {out:g}"
+        )
+    return out
+
+
+def _parse_bounds(bounds: Any) -> tuple[float, float, float, float]:
+    what = "bounds must be 4 numbers (xmin, ymin, xmax, ymax)"
+    bad = _non_number(bounds)
+    if bad is not _NUMBER:
+        raise ValueError(f"{what}, got {_kind(bad)}")
+    try:
+        b = np.asarray(bounds, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{what}, got {bounds!r}") from None
+    if b.shape != (4,):
+        raise ValueError(f"{what}, got {bounds!r}")
+    if not np.all(np.isfinite(b)):
+        raise ValueError(f"bounds must be finite, got {tuple(b.tolist())}")
+    if np.any(np.abs(b) > MAX_COORDINATE):
+        raise ValueError(
+            f"bounds must lie within +-{MAX_COORDINATE:g}, got ({', '.join(f'{v:g}' for v in b)})"
+        )
+    xmin, ymin, xmax, ymax = (float(v) for v in b)
+    if not xmin < xmax:
+        raise ValueError(f"bounds: xmin ({xmin:g}) must be smaller than xmax ({xmax:g})")
+    if not ymin < ymax:
+        raise ValueError(f"bounds: ymin ({ymin:g}) must be smaller than ymax ({ymax:g})")
+    return xmin, ymin, xmax, ymax
+
+
+def _check_metadata(metadata: Mapping[str, Any]) -> None:
+    """Key types, and the conventional keys ``objectives`` (list of str) and ``timing`` (str)."""
+    for key in metadata:
+        if not isinstance(key, str):
+            raise ValueError(f"metadata keys must be strings, got {key!r}")
+    if "objectives" in metadata:
+        obj = metadata["objectives"]
+        if not isinstance(obj, (list, tuple)) or not all(isinstance(o, str) for o in obj):
+            raise ValueError(f"metadata.objectives must be a list of strings, got {_kind(obj)}")
+    if "timing" in metadata and not isinstance(metadata["timing"], str):
+        raise ValueError(f"metadata.timing must be a string, got {_kind(metadata['timing'])}")
+
+
+def _parse_robots(robots: Any) -> np.ndarray:
+    if isinstance(robots, (list, tuple)):
+        for i, entry in enumerate(robots):
+            bad = _non_number(entry)
+            if bad is not _NUMBER:
+                raise ValueError(f"robot {i}: start and target must be numbers, got {_kind(bad)}")
+    elif isinstance(robots, np.ndarray) and robots.dtype.kind not in "iufO":
+        raise ValueError(f"robots must hold numbers, got an array of dtype {robots.dtype}")
+    try:
+        r = np.array(robots, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError("robots must be a sequence of ((sx, sy), (tx, ty)) pairs") from None
+    if r.size == 0:
+        raise ValueError("robots: an arena needs at least one robot")
+    if r.ndim != 3 or r.shape[1:] != (2, 2):
+        raise ValueError(
+            f"robots must be a sequence of ((sx, sy), (tx, ty)) pairs, got shape {r.shape}"
+        )
+    return r
+
+
+def _check_points(
+    r: np.ndarray,
+    bounds: tuple[float, float, float, float],
+    inflated: tuple[Polygon, ...],
+    blocked: Polygon | MultiPolygon,
+    inflation: float,
+) -> None:
+    """Raise for the first robot whose start or target is invalid (vectorised over robots).
+
+    Per robot the checks run in this order: finite, start != target, then for the start and
+    then the target: inside the bounds, not in the open interior of an inflated obstacle (the
+    lowest-numbered one is named), not in the open interior of their union.
+    """
+    xmin, ymin, xmax, ymax = bounds
+    n = len(r)
+    finite = np.all(np.isfinite(r), axis=(1, 2))
+    same = np.all(r[:, 0] == r[:, 1], axis=1)
+    pts = np.where(finite[:, None, None], r, xmin).reshape(-1, 2)  # [s0, t0, s1, t1, ...]
+    outside = ~(
+        (xmin <= pts[:, 0]) & (pts[:, 0] <= xmax) & (ymin <= pts[:, 1]) & (pts[:, 1] <= ymax)
+    )
+    first = np.full(2 * n, len(inflated), dtype=np.intp)
+    seam = np.zeros(2 * n, dtype=bool)
+    if inflated:
+        geoms = shapely.points(pts)
+        # for a point, "within an obstacle" is "in the obstacle's open interior"
+        # (contains_properly), so one tree query finds every (point, obstacle) hit
+        hit_pt, hit_ob = shapely.STRtree(inflated).query(geoms, predicate="within")
+        np.minimum.at(first, hit_pt, hit_ob)
+        seam = shapely.contains_properly(blocked, geoms)
+    inside = first < len(inflated)
+    point_bad = (outside | inside | seam).reshape(n, 2)
+    bad = ~finite | same | point_bad.any(axis=1)
+    if not bad.any():
+        return
+    i = int(np.argmax(bad))
+    s, t = r[i]
+    if not finite[i]:
+        raise ValueError(f"robot {i}: start or target has a NaN or infinite coordinate")
+    if same[i]:
+        raise ValueError(f"robot {i}: start equals target {_fmt(s)}")
+    for k, (label, p) in enumerate((("start", s), ("target", t))):
+        m = 2 * i + k
+        if outside[m]:
+            raise ValueError(
+                f"robot {i} {label} {_fmt(p)} lies outside the bounds "
+                f"({xmin:g}, {ymin:g}, {xmax:g}, {ymax:g})"
+            )
+        if inside[m]:
+            how = f" inflated by {inflation:g}" if inflation > 0 else ""
+            raise ValueError(f"robot {i} {label} {_fmt(p)} lies inside obstacle {first[m]}{how}")
+        if seam[m]:
+            raise ValueError(
+                f"robot {i} {label} {_fmt(p)} lies inside the union of the inflated "
+                "obstacles (on a seam between overlapping obstacles)"
+            )
+
+
+def _close_pair(points: np.ndarray, min_separation: float) -> tuple[int, int, float] | None:
+    """The first pair ``(i, j)``, ``i < j``, closer than ``min_separation`` or equal; else None."""
+    tree = cKDTree(points)
+    # query a hair wider, then apply the exact test: kd-tree rounding can never hide a pair
+    pairs = tree.query_pairs(min_separation * (1 + 1e-9), output_type="ndarray")
+    if len(pairs) == 0:
+        return None
+    diff = points[pairs[:, 0]] - points[pairs[:, 1]]
+    d = np.hypot(diff[:, 0], diff[:, 1])
+    close = (d < min_separation) | (d == 0)
+    if not close.any():
+        return None
+    pairs, d = pairs[close], d[close]
+    k = np.lexsort((pairs[:, 1], pairs[:, 0]))[0]
+    return int(pairs[k, 0]), int(pairs[k, 1]), float(d[k])
+
+
+def _check_separation(r: np.ndarray, min_separation: float) -> None:
+    """Reject two robots whose starts (or targets) are closer than ``min_separation``, or equal.
+
+    Such an arena can never be feasible: the robots conflict at time 0 (or at the end).
+    """
+    for k, label in ((0, "starts"), (1, "targets")):
+        found = _close_pair(r[:, k], min_separation)
+        if found is None:
+            continue
+        i, j, d = found
+        p, q = _fmt(r[i, k]), _fmt(r[j, k])
+        if d >= min_separation:  # d == 0 == min_separation: point robots on one spot
+            raise ValueError(f"robots {i} and {j}: {label} {p} and {q} are the same point")
+        raise ValueError(
+            f"robots {i} and {j}: {label} {p} and {q} are {d:g} apart, closer than "
+            f"min_separation {min_separation:g}"
+        )
 
 
 def _as_polygon(obstacle: Any, j: int) -> Polygon:
@@ -83,6 +283,9 @@ def _as_polygon(obstacle: Any, j: int) -> Polygon:
             raise ValueError(f"obstacle {j} has holes; only simple polygons are supported")
         coords = np.asarray(obstacle.exterior.coords, dtype=float)
     else:
+        bad = _non_number(obstacle)
+        if bad is not _NUMBER:
+            raise ValueError(f"obstacle {j}: vertices must be numbers, got {_kind(bad)}")
         try:
             coords = np.asarray(obstacle, dtype=float)
         except (TypeError, ValueError):
@@ -95,6 +298,8 @@ def _as_polygon(obstacle: Any, j: int) -> Polygon:
             )
     if not np.all(np.isfinite(coords)):
         raise ValueError(f"obstacle {j} has a NaN or infinite coordinate")
+    if np.any(np.abs(coords) > MAX_COORDINATE):
+        raise ValueError(f"obstacle {j} has a coordinate beyond +-{MAX_COORDINATE:g}")
     if len(coords) >= 2 and np.array_equal(coords[0], coords[-1]):
         coords = coords[:-1]
     if len(coords) < 3:
@@ -161,23 +366,30 @@ class Arena:
     robots : sequence
         One ``((sx, sy), (tx, ty))`` pair (start, target) per robot; at least one robot.
     robot_radius : float, default 0.0
-        Radius of every robot disc, ``>= 0``.
+        Radius of every robot disc, ``>= 0`` and at most the diagonal of the bounds.
     clearance : float, default 0.0
-        Extra distance to keep from obstacles (and added to the robot-robot separation), ``>= 0``.
+        Extra distance to keep from obstacles (and added to the robot-robot separation), ``>= 0``
+        and at most the diagonal of the bounds.
     name : str or None, default None
         Display name (the catalogue name for catalogue arenas).
     metadata : mapping or None, default None
         Free-form data, e.g. ``{"paper_lengths": [...], "objectives": [...], "source": ...}``.
-        Deep-copied; it has no influence on the geometry.
+        Deep-copied; it has no influence on the geometry. Two conventional keys are checked:
+        ``objectives`` (a list of objective names) and ``timing`` (a string, e.g. ``"waits"``).
 
     Raises
     ------
     ValueError
-        On NaN or infinite values, inverted or degenerate bounds, no robots, a start equal to its
-        target, a start or target outside the bounds or inside the open interior of an inflated
-        obstacle, an invalid (e.g. self-intersecting) polygon or one with fewer than 3 vertices,
-        or a negative ``robot_radius`` or ``clearance``. The message names the culprit
-        ("robot 1", "obstacle 2", "bounds", ...).
+        On NaN or infinite values, a bool or string where a number goes, inverted or degenerate
+        bounds, bounds or obstacle vertices beyond ``+-MAX_COORDINATE`` (1e12), no robots, a
+        start equal to its target, a start or target outside the bounds or inside the open
+        interior of an inflated obstacle, two robots whose starts (or whose targets) are equal
+        or closer than :attr:`min_separation` (such an arena can never be feasible), an invalid
+        (e.g. self-intersecting) polygon or one with fewer than 3 vertices, a negative
+        ``robot_radius`` or ``clearance`` or one larger than the diagonal of the bounds, or a
+        ``metadata["objectives"]`` that is not a list of strings (``metadata["timing"]`` not a
+        string). The message names the culprit ("robot 1", "robots 3 and 7", "obstacle 2",
+        "bounds", "robot_radius", ...).
 
     Attributes
     ----------
@@ -213,38 +425,19 @@ class Arena:
         metadata: Mapping[str, Any] | None = None,
     ) -> None:
         set_ = object.__setattr__
+        # --- bounds -----------------------------------------------------------------------
+        xmin, ymin, xmax, ymax = _parse_bounds(bounds)
         # --- scalars ----------------------------------------------------------------------
-        robot_radius = _finite_float(robot_radius, "robot_radius")
-        clearance = _finite_float(clearance, "clearance")
-        if robot_radius < 0:
-            raise ValueError(f"robot_radius must be >= 0, got {robot_radius:g}")
-        if clearance < 0:
-            raise ValueError(f"clearance must be >= 0, got {clearance:g}")
+        diagonal = math.hypot(xmax - xmin, ymax - ymin)
+        robot_radius = _length(robot_radius, "robot_radius", diagonal)
+        clearance = _length(clearance, "clearance", diagonal)
         if name is not None and not isinstance(name, str):
             raise ValueError(f"name must be a string or None, got {type(name).__name__}")
         if metadata is None:
             metadata = {}
         if not isinstance(metadata, Mapping):
             raise ValueError(f"metadata must be a mapping, got {type(metadata).__name__}")
-        for key in metadata:
-            if not isinstance(key, str):
-                raise ValueError(f"metadata keys must be strings, got {key!r}")
-        # --- bounds -----------------------------------------------------------------------
-        try:
-            b = np.asarray(bounds, dtype=float)
-        except (TypeError, ValueError):
-            raise ValueError(
-                f"bounds must be 4 numbers (xmin, ymin, xmax, ymax), got {bounds!r}"
-            ) from None
-        if b.shape != (4,):
-            raise ValueError(f"bounds must be 4 numbers (xmin, ymin, xmax, ymax), got {bounds!r}")
-        if not np.all(np.isfinite(b)):
-            raise ValueError(f"bounds must be finite, got {tuple(b.tolist())}")
-        xmin, ymin, xmax, ymax = (float(v) for v in b)
-        if not xmin < xmax:
-            raise ValueError(f"bounds: xmin ({xmin:g}) must be smaller than xmax ({xmax:g})")
-        if not ymin < ymax:
-            raise ValueError(f"bounds: ymin ({ymin:g}) must be smaller than ymax ({ymax:g})")
+        _check_metadata(metadata)
         # --- obstacles --------------------------------------------------------------------
         if isinstance(obstacles, (Polygon, MultiPolygon)):
             raise ValueError("obstacles must be a sequence of polygons, not a single geometry")
@@ -256,39 +449,9 @@ class Arena:
         else:
             blocked = Polygon()
         # --- robots -----------------------------------------------------------------------
-        try:
-            r = np.array(robots, dtype=float)
-        except (TypeError, ValueError):
-            raise ValueError("robots must be a sequence of ((sx, sy), (tx, ty)) pairs") from None
-        if r.size == 0:
-            raise ValueError("robots: an arena needs at least one robot")
-        if r.ndim != 3 or r.shape[1:] != (2, 2):
-            raise ValueError(
-                f"robots must be a sequence of ((sx, sy), (tx, ty)) pairs, got shape {r.shape}"
-            )
-        for i, (s, t) in enumerate(r):
-            if not (np.all(np.isfinite(s)) and np.all(np.isfinite(t))):
-                raise ValueError(f"robot {i}: start or target has a NaN or infinite coordinate")
-            if np.array_equal(s, t):
-                raise ValueError(f"robot {i}: start equals target {_fmt(s)}")
-            for label, p in (("start", s), ("target", t)):
-                if not (xmin <= p[0] <= xmax and ymin <= p[1] <= ymax):
-                    raise ValueError(
-                        f"robot {i} {label} {_fmt(p)} lies outside the bounds "
-                        f"({xmin:g}, {ymin:g}, {xmax:g}, {ymax:g})"
-                    )
-                pt = Point(p)
-                for j, q in enumerate(inflated):
-                    if q.contains_properly(pt):
-                        how = f" inflated by {inflation:g}" if inflation > 0 else ""
-                        raise ValueError(
-                            f"robot {i} {label} {_fmt(p)} lies inside obstacle {j}{how}"
-                        )
-                if not blocked.is_empty and blocked.contains_properly(pt):
-                    raise ValueError(
-                        f"robot {i} {label} {_fmt(p)} lies inside the union of the inflated "
-                        "obstacles (on a seam between overlapping obstacles)"
-                    )
+        r = _parse_robots(robots)
+        _check_points(r, (xmin, ymin, xmax, ymax), inflated, blocked, inflation)
+        _check_separation(r, 2.0 * robot_radius + clearance)
         r.setflags(write=False)
         edges = _polygon_edges(blocked)
         edges.setflags(write=False)
@@ -509,6 +672,8 @@ class Arena:
 
     # --- comparisons ----------------------------------------------------------------------
     def __eq__(self, other: object) -> bool:
+        if other is self:  # cheap: cache look-ups (weak dictionaries) compare by ==
+            return True
         if not isinstance(other, Arena):
             return NotImplemented
         return self.to_dict() == other.to_dict()

@@ -3,7 +3,9 @@
 File format
 -----------
 One arena per TOML file (read with the standard library's :mod:`tomllib`). Numbers may be
-integers or floats. Example::
+integers or floats, and nothing else: a string (``robot_radius = '0.1'``,
+``bounds = ['0', '0', '10', '10']``) or a boolean where a number goes is an error naming the key
+and the type found. Example::
 
     # Case study 1 of the paper.
     name = "case1"                      # optional; defaults to the file name without .toml
@@ -33,7 +35,11 @@ Top-level keys other than ``name``, ``bounds``, ``robot_radius``, ``clearance``,
 :class:`ValueError` whose message is one line naming the file and what is wrong.
 
 Conventions used by the shipped arenas' metadata: ``paper_lengths`` (per-robot path lengths
-reported by the paper), ``objectives`` (the objective names the paper optimised), ``source``.
+reported by the paper), ``objectives`` (the objective names to optimise; must be a list of
+strings), ``timing`` (a string: ``"waits"`` for the crowded arenas, solved with waiting allowed),
+``generator`` (the parameters of :mod:`problems.generators` that made the arena), ``source``.
+Two robots whose starts (or targets) are closer than ``2 * robot_radius + clearance`` make an
+arena that can never be feasible; it is rejected at load, naming both robots.
 """
 
 from __future__ import annotations

@@ -247,3 +247,102 @@ def test_dict_round_trip_and_equality():
 def test_from_dict_errors(d, match):
     with pytest.raises(ValueError, match=match):
         Arena.from_dict(d)
+
+
+# --- arenas that can never be feasible, and loose input (issues 8 and 9) ----------------------
+def test_close_starts_rejected_naming_both_robots():
+    robots = [((1, 1), (9, 9)), ((1, 2), (8, 9)), ((5, 1), (9, 5)), ((1, 2.1), (9, 7))]
+    with pytest.raises(ValueError) as info:
+        make(robots=robots, robot_radius=0.1)
+    assert str(info.value) == (
+        "robots 1 and 3: starts (1, 2) and (1, 2.1) are 0.1 apart, closer than min_separation 0.2"
+    )
+    # exactly min_separation apart is allowed (conflict means strictly closer)
+    make(robots=robots, robot_radius=0.05)
+
+
+def test_close_targets_rejected_and_clearance_counts():
+    robots = [((1, 1), (9, 9)), ((1, 3), (9, 8.7))]
+    make(robots=robots, robot_radius=0.1)
+    with pytest.raises(
+        ValueError, match=r"robots 0 and 1: targets \(9, 9\) and \(9, 8.7\) are 0.3"
+    ):
+        make(robots=robots, robot_radius=0.1, clearance=0.2)  # min_separation 0.4
+
+
+def test_shared_start_rejected_even_for_point_robots():
+    robots = [((1, 1), (9, 9)), ((1, 1), (8, 9))]
+    with pytest.raises(ValueError, match=r"robots 0 and 1: starts \(1, 1\) and \(1, 1\)"):
+        make(robots=robots)
+    with pytest.raises(ValueError, match=r"\(1, 1\) are 0 apart, closer than min_separation 0.2"):
+        make(robots=robots, robot_radius=0.1)
+    with pytest.raises(ValueError, match="robots 0 and 1: targets .* the same point"):
+        make(robots=[((1, 1), (9, 9)), ((2, 1), (9, 9))])
+
+
+def test_separation_check_scales_and_names_the_first_pair():
+    # 2000 robots on a grid 0.25 apart: fine at radius 0.1, the first pair named at 0.15
+    g = np.stack(np.meshgrid(np.arange(50) * 0.25, np.arange(40) * 0.25), -1).reshape(-1, 2)
+    robots = np.stack([g + 0.5, g[::-1] + 0.5 + 0.125], axis=1)
+    a = Arena((0, 0, 14, 11), [], robots, robot_radius=0.1)
+    assert a.n_robots == 2000
+    with pytest.raises(ValueError, match=r"^robots 0 and 1: starts \(0.5, 0.5\) and \(0.75, 0.5\)"):
+        Arena((0, 0, 14, 11), [], robots, robot_radius=0.15)
+
+
+@pytest.mark.parametrize(
+    ("kw", "match"),
+    [
+        ({"robot_radius": True}, "robot_radius must be a number, got bool True"),
+        ({"robot_radius": "0.1"}, "robot_radius must be a number, got str '0.1'"),
+        ({"clearance": np.bool_(False)}, "clearance must be a number, got bool"),
+        ({"bounds": ["0", "0", "10", "10"]}, r"bounds must be 4 numbers .*got str '0'"),
+        ({"bounds": np.array(["0", "0", "10", "10"])}, r"bounds must be 4 numbers .*got str"),
+        ({"bounds": (0, 0, True, 10)}, r"bounds must be 4 numbers .*got bool True"),
+        ({"robots": [((1, 1), (9, 9)), (("1", 9), (9, 1))]}, "robot 1: start and target must be"),
+        ({"robots": np.array([[["1", "1"], ["9", "9"]]])}, "robots must hold numbers"),
+        ({"obstacles": [[(4, 4), (6, True), (6, 6)]]}, "obstacle 0: vertices must be numbers"),
+        ({"metadata": {"objectives": "length"}}, "metadata.objectives must be a list of str"),
+        ({"metadata": {"objectives": ["length", 1]}}, "metadata.objectives must be a list"),
+        ({"metadata": {"timing": True}}, "metadata.timing must be a string, got bool True"),
+    ],
+)
+def test_non_numbers_rejected_naming_key_and_type(kw, match):
+    with pytest.raises(ValueError, match=match):
+        make(**kw)
+
+
+@pytest.mark.parametrize(
+    ("kw", "match"),
+    [
+        ({"robot_radius": 1e308}, r"^robot_radius must be at most the diagonal of the bounds"),
+        ({"clearance": 1e308}, r"^clearance must be at most the diagonal of the bounds"),
+        ({"robot_radius": 15.0}, r"robot_radius .* \(14.1421\), got 15$"),
+        ({"bounds": (0, 0, 1e300, 1e300)}, r"^bounds must lie within \+-1e\+12"),
+        ({"bounds": (-1e13, 0, 10, 10)}, r"^bounds must lie within"),
+        ({"obstacles": [[(4, 4), (1e300, 4), (6, 6)]]}, r"^obstacle 0 has a coordinate beyond"),
+    ],
+)
+def test_huge_values_give_one_line_errors(kw, match):
+    with pytest.raises(ValueError, match=match) as info:
+        make(**kw)
+    assert "\n" not in str(info.value)
+
+
+def test_numpy_numbers_are_accepted():
+    a = make(
+        bounds=np.array([0, 0, 10, 10], dtype=np.int32),
+        robots=np.array(ROBOTS, dtype=np.float32),
+        robot_radius=np.float64(0.1),
+        clearance=np.int64(0),
+    )
+    assert a.robot_radius == 0.1 and a.bounds == (0, 0, 10, 10)
+
+
+def test_inside_names_lowest_obstacle_among_many():
+    # the point lies inside obstacles 3 and 5 (overlapping); obstacle 3 is named
+    squares = [[(x, 0), (x + 1, 0), (x + 1, 1), (x, 1)] for x in range(0, 10, 2)]
+    big = [(7.5, 0.2), (9.5, 0.2), (9.5, 0.8), (7.5, 0.8)]
+    robots = [((9, 9), (1, 9)), ((8.9, 5), (6.5, 0.5))]
+    with pytest.raises(ValueError, match=r"^robot 1 target \(6.5, 0.5\) lies inside obstacle 3$"):
+        Arena((0, 0, 10, 10), [*squares, big, squares[3]], robots)

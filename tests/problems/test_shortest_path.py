@@ -1,5 +1,7 @@
 """Tests for problems/shortest_path.py."""
 
+import importlib
+
 import numpy as np
 import pytest
 import shapely
@@ -8,10 +10,13 @@ from hypothesis import strategies as st
 from scipy.sparse.csgraph import dijkstra
 from shapely.geometry import LineString, box
 
+from problems import geometry
 from problems.arena import Arena
 from problems.catalogue import load_arena
-from problems.shortest_path import corner_vertices, shortest_path
+from problems.generators import warehouse
+from problems.shortest_path import corner_vertices, shortest_path, visible
 
+sp_module = importlib.import_module("problems.shortest_path")  # the module, not the function
 PAPER = ["case1", "case2_three", "case2_four", "case3"]
 
 
@@ -66,7 +71,6 @@ def test_paper_paths_feasible_and_consistent(name, radius):
 
 
 def test_paths_feasible_for_the_evaluator_kernel():
-    geometry = pytest.importorskip("problems.geometry")
     for name in PAPER + ["crossing10"]:
         a = load_arena(name)
         for i in range(a.n_robots):
@@ -169,7 +173,7 @@ def test_random_rectangles_against_independent_reference(rects, s, t):
 def test_unreachable_raises_naming_robot():
     wall_left = [(0, 4.8), (4.85, 4.8), (4.85, 5.2), (0, 5.2)]
     wall_right = [(5.15, 4.8), (10, 4.8), (10, 5.2), (5.15, 5.2)]  # a 0.3 gap at x = 5
-    robots = [((1, 1), (2, 2)), ((1, 1), (9, 9))]
+    robots = [((1, 2), (2, 3)), ((1, 1), (9, 9))]  # distinct starts: a feasible arena
     open_arena = Arena((0, 0, 10, 10), [wall_left, wall_right], robots, robot_radius=0.1)
     assert shortest_path(open_arena, 1)[0] > 0  # 0.3 > 2 * 0.1: passes through the gap
     closed = open_arena.with_(robot_radius=0.2)
@@ -233,3 +237,93 @@ def test_cached_results_are_copies():
     assert l1 == l2 and not np.all(p2 == 0)
     # an equal arena (e.g. loaded again) reuses the cache and gives the same answer
     assert shortest_path(load_arena("case3"), 3)[0] == l1
+
+
+# --- scaling: chunked, culled and windowed graph construction gives the same graph ------------
+def reference_edges(arena):
+    """The corner graph built the direct way: every pair at once, whole-``blocked`` DE-9IM."""
+    e = sp_module._entry(arena)
+    V, A, B, pinch = e["V"], e["A"], e["B"], e["pinch"]
+    iu, ju = np.triu_indices(len(V), k=1)
+    ok = (pinch[iu] | sp_module._tangent(V[iu], A[iu], B[iu], V[ju])) & (
+        pinch[ju] | sp_module._tangent(V[ju], A[ju], B[ju], V[iu])
+    )
+    iu, ju = iu[ok], ju[ok]
+    vis = visible(arena.blocked, V[iu], V[ju])
+    return iu[vis], ju[vis]
+
+
+def fresh(arena):
+    """An equal arena object with an empty shortest-path cache."""
+    sp_module._CACHE.pop(arena, None)
+    return arena
+
+
+SCALING_ARENAS = [
+    lambda: load_arena("warehouse20"),
+    lambda: load_arena("case2_four").with_(robot_radius=0.0),  # axis-aligned, collinear corners
+    lambda: load_arena("crossing10"),
+    lambda: warehouse(9, pattern="cross", robot_radius=0.2, n_shelf_columns=2, seed=4),
+]
+
+
+@pytest.mark.parametrize("make", SCALING_ARENAS)
+def test_corner_graph_matches_direct_construction(make, monkeypatch):
+    arena = fresh(make())
+    expected = reference_edges(arena)
+    fresh(arena)
+    monkeypatch.setattr(sp_module, "_CHUNK", 97)  # many small chunks, odd sizes
+    iu, ju, w = sp_module._corner_edges(sp_module._entry(arena))
+    np.testing.assert_array_equal(iu, expected[0])
+    np.testing.assert_array_equal(ju, expected[1])
+    V = sp_module._entry(arena)["V"]
+    np.testing.assert_array_equal(w, np.linalg.norm(V[iu] - V[ju], axis=1))
+    fresh(arena)
+
+
+def test_aligned_warehouse_has_long_collinear_edges():
+    # the axis-chain shortcut is exercised: in an aligned warehouse many visible pairs pass
+    # through other corners (along the cross-aisle edges) and are derived, not tested
+    arena = fresh(warehouse(9, pattern="cross", robot_radius=0.2, n_shelf_columns=2, seed=4))
+    e = sp_module._entry(arena)
+    V = e["V"]
+    pairs = sp_module._tangent_pairs(V, e["A"], e["B"], e["pinch"])
+    chains = sp_module._axis_chains(V, pairs[:, 0], pairs[:, 1])
+    assert (chains[0][4] | chains[1][4]).sum() > 100
+    fresh(arena)
+
+
+def test_windowed_visibility_matches_whole_blocked():
+    arena = warehouse(12, pattern="cross", robot_radius=0.1, seed=2)
+    rng = np.random.default_rng(0)
+    V = corner_vertices(arena)
+    lo, hi = np.array(arena.bounds[:2]), np.array(arena.bounds[2:])
+    p = np.concatenate([V[rng.integers(len(V), size=3000)], rng.uniform(lo, hi, (2000, 2))])
+    q = np.concatenate([V[rng.integers(len(V), size=3000)], rng.uniform(lo, hi, (2000, 2))])
+    q[:500, 0] = p[:500, 0]  # vertical and horizontal segments, along edges and cell lines
+    q[500:1000, 1] = p[500:1000, 1]
+    keep = np.any(p != q, axis=1)
+    p, q = p[keep], q[keep]
+    windows = sp_module._Windows(arena.blocked, arena.bounds)
+    expected = visible(arena.blocked, p, q)
+    assert 100 < expected.sum() < len(p) - 100  # both answers are well represented
+    np.testing.assert_array_equal(windows.visible(p, q), expected)
+    np.testing.assert_array_equal(sp_module._visible_many(sp_module._entry(arena), p, q), expected)
+
+
+def test_crowded_warehouse_paths_match_brute_force():
+    arena = warehouse(5, pattern="cross", robot_radius=0.2, n_shelf_columns=2)
+    bends = 0
+    for i in range(arena.n_robots):
+        length, path = shortest_path(arena, i)
+        bends += len(path) > 2
+        assert length == pytest.approx(brute_force(arena, i), abs=1e-9)
+    assert bends >= 2  # the dock robots change aisle around the shelves
+
+
+def test_straight_paths_do_not_build_the_corner_graph():
+    arena = fresh(warehouse(40, robot_radius=0.3))
+    for i in range(arena.n_robots):
+        assert len(shortest_path(arena, i)[1]) == 2
+    assert sp_module._entry(arena)["edges"] is None  # lazily built, never needed here
+    fresh(arena)

@@ -1,0 +1,952 @@
+"""Prioritized planning: a constructive, collision-free start for many robots in continuous space.
+
+Robots are planned one at a time in a priority order; each keeps clear of every robot planned
+before it (their timed trajectories are fixed) and ignores the robots planned after it.
+
+Default order
+    Longest exact single-robot shortest path first (ties: lower robot index). A long robot has
+    the least room to wait, and the robots planned late are the ones that wait or detour.
+
+One robot
+    Every choice is a *candidate*: a polyline and a dwell (departure delay and waits). All
+    candidates of a stage are checked at once, exactly, against the planned robots that can
+    come near (:func:`problems._pairs.pair_closest`, closest approach of two timed trajectories;
+    a robot waits at its start before leaving and at its target after arriving). A candidate
+    is *clear* when every such distance is at least ``min_separation * (1 + 1e-6)``. Stages:
+
+    1. the exact shortest path, as ``n_waypoints`` waypoints (like
+       :class:`problems.sampling.ReferencePathSampling`), with a departure delay, a wait at one
+       waypoint, or both, on quadratic time grids up to ``max_wait`` (the earliest-arrival
+       search); the clear candidate that arrives first is then refined (each nonzero delay or
+       wait is lowered to the smallest clear value, to ``1/1024`` of its grid value);
+    2. if that needs any wait: *tent detours* of the (corner-merged) shortest path: the part
+       between arc lengths ``s - h`` and ``s + h`` is replaced by two legs to an apex offset by
+       ``a`` along the path's normal at ``s``, for ``s`` on a grid along the whole path (not
+       only at the meeting: a robot can step into a side aisle), ``|a|`` a few separations and
+       ``h`` 1-8 separations; tents entering the inflated obstacles
+       (:func:`problems.geometry.interior_length`) or leaving the bounds are dropped; first
+       without waiting, then (timing allowed) with a delay or a wait *at the apex*, so a robot
+       can step aside and let another pass;
+    3. the candidate that arrives first (length plus waits) wins; detours needing more corners
+       than ``n_waypoints`` are used only when nothing else is clear (the robot is then listed
+       in :attr:`Plan.over_corners`: its polyline is simplified by
+       :func:`problems.sampling.merge_corners`, and may conflict).
+
+    With ``timing="none"`` (the paper's model) only stage 1 without waits and untimed tents
+    are available; with ``"departure"`` only delays.
+
+Restarts
+    If no candidate is clear, the robot that blocks the best candidate most is found and the
+    failed robot is moved to just before it in the order; planning resumes from there (the
+    plans of the robots before it are kept). At most ``max_restarts`` times; after that a
+    robot that cannot be cleared takes its least-conflicting candidate.
+
+The result (:class:`Plan`) is checked at the end, independently of the search: every pair with
+:func:`problems.geometry.close_pairs` on the timed trajectories, every path with
+:func:`problems.geometry.interior_length`.
+
+:class:`PrioritizedSampling` offers the plan to any pymoo algorithm, with perturbations of it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import OrderedDict
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import shapely
+from pymoo.core.sampling import Sampling
+
+from ._pairs import Legs, pair_closest
+from .arena import Arena
+from .geometry import close_pairs, interior_length, prepare_edges
+from .problem import TIMINGS
+from .sampling import merge_corners, reference_waypoints
+from .shortest_path import shortest_path
+from .trajectory import arc_lengths, polyline_lengths, schedule
+
+__all__ = ["Plan", "PrioritizedSampling", "check_plan", "prioritized_plan", "tent_paths"]
+
+#: Relative safety margin on ``min_separation`` used while planning.
+MARGIN = 1e-6
+#: Tent amplitudes (multiples of the separation, both signs) and half-widths.
+TENT_AMPLITUDES = (1.02, 1.25, 1.5, 2.0, 3.0, 4.0)
+TENT_HALF_WIDTHS = (1.0, 2.0, 4.0, 8.0)
+#: Most tent centres along one path.
+MAX_TENT_CENTRES = 48
+#: Most (tent, wait) candidates of one timed tent search.
+MAX_TIMED_TENTS = 20000
+#: Pair rows per exact check block (bounds the memory of one check).
+_PAIR_BLOCK = 1 << 16
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A prioritized plan: polylines and timing of every robot, and its exact check.
+
+    Attributes
+    ----------
+    paths : ndarray, shape (R, n_waypoints + 2, 2)
+        Start, interior waypoints, target of each robot.
+    delays : ndarray, shape (R,)
+        Departure delays (0 with ``timing="none"``).
+    waits : ndarray, shape (R, n_waypoints)
+        Waits at the waypoints (0 unless ``timing="waits"``).
+    order : ndarray, shape (R,)
+        The priority order finally used (first planned first).
+    feasible : bool
+        True when no pair is closer than ``min_separation`` and no path enters an obstacle.
+    conflicts : ndarray, shape (n, 2)
+        Robot pairs ``a < b`` closer than ``min_separation`` (exact).
+    in_obstacles : ndarray
+        Robots whose polyline has length inside the inflated obstacles.
+    over_corners : tuple of int
+        Robots whose chosen detour needed more corners than ``n_waypoints``.
+    restarts : int
+        How often the order was changed.
+    alternatives : tuple
+        ``(robot, path, delay, waits)``: for robots that waited, their best clear detour;
+        for robots that detoured, their best clear wait on the shortest path (each clear of
+        the robots planned before it). Used for the variants of :class:`PrioritizedSampling`.
+    """
+
+    paths: np.ndarray
+    delays: np.ndarray
+    waits: np.ndarray
+    order: np.ndarray
+    feasible: bool
+    conflicts: np.ndarray
+    in_obstacles: np.ndarray
+    over_corners: tuple[int, ...] = ()
+    restarts: int = 0
+    alternatives: tuple = field(default=(), repr=False)
+
+    @property
+    def length(self) -> float:
+        """Total length of all polylines."""
+        return float(polyline_lengths(self.paths).sum())
+
+    @property
+    def arrivals(self) -> np.ndarray:
+        """Arrival time of each robot (length plus delay and waits)."""
+        return polyline_lengths(self.paths) + self.delays + self.waits.sum(axis=1)
+
+    @property
+    def makespan(self) -> float:
+        """Latest arrival."""
+        return float(self.arrivals.max())
+
+
+def check_plan(
+    arena: Arena, paths: np.ndarray, delays: np.ndarray, waits: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Exact check of one plan: conflicting robot pairs and robots inside obstacles.
+
+    Parameters
+    ----------
+    arena : Arena
+    paths : ndarray, shape (R, K, 2)
+    delays : ndarray, shape (R,)
+    waits : ndarray, shape (R, K - 2)
+
+    Returns
+    -------
+    conflicts : ndarray, shape (n, 2)
+        Pairs ``a < b`` whose exact closest approach is below ``arena.min_separation``.
+    in_obstacles : ndarray
+        Robots with a positive length inside ``arena.blocked``.
+    """
+    paths = np.asarray(paths, dtype=float)
+    times, points = schedule(paths, delays, waits)
+    pairs = close_pairs(points[None], arena.min_separation, times[None])
+    conflicts = np.column_stack([pairs.a, pairs.b]).astype(int)
+    inside = interior_length(paths[:, :-1].reshape(-1, 2), paths[:, 1:].reshape(-1, 2), arena.edges)
+    inside = inside.reshape(len(paths), -1).sum(axis=1)
+    return conflicts, np.flatnonzero(inside > 0)
+
+
+# --- candidates -------------------------------------------------------------------------------
+def tent_paths(
+    base: np.ndarray, centres: np.ndarray, amplitudes: np.ndarray, half_widths: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Tent detours of a polyline, all of one fixed size.
+
+    Candidate ``c`` replaces the part of ``base`` between arc lengths ``centres[c] -
+    half_widths[c]`` and ``centres[c] + half_widths[c]`` (clipped to the path) by two straight
+    legs to an apex offset by ``amplitudes[c]`` along the left normal of the segment at
+    ``centres[c]``. Removed points are replaced by copies of the tent's end, so every
+    candidate has ``K + 3`` points (some repeated: zero-length segments).
+
+    Parameters
+    ----------
+    base : ndarray, shape (K, 2)
+    centres, amplitudes, half_widths : ndarray, shape (C,)
+        Centres strictly inside ``(0, length)``; half-widths ``> 0``.
+
+    Returns
+    -------
+    paths : ndarray, shape (C, K + 3, 2)
+    apex : ndarray, shape (C,)
+        Index of the apex point in each candidate.
+    corners : ndarray, shape (C,)
+        Number of distinct interior corners of each candidate.
+
+    Examples
+    --------
+    >>> p, apex, corners = tent_paths(np.array([[0.0, 0.0], [4.0, 0.0]]), np.array([2.0]),
+    ...                               np.array([1.0]), np.array([1.0]))
+    >>> p[0].tolist(), int(apex[0]), int(corners[0])
+    ([[0.0, 0.0], [1.0, 0.0], [2.0, 1.0], [3.0, 0.0], [4.0, 0.0]], 2, 3)
+    """
+    base = np.asarray(base, dtype=float)
+    k = len(base)
+    cum = arc_lengths(base)
+    total = cum[-1]
+    s = np.asarray(centres, dtype=float)
+    lo = np.maximum(s - half_widths, 0.0)
+    hi = np.minimum(s + half_widths, total)
+    p = np.searchsorted(cum, lo, side="left")  # base points kept before the tent: [0, p)
+    q = np.searchsorted(cum, hi, side="right")  # base points kept after it: [q, K)
+    p = np.where(lo <= 0.0, 0, p)
+    q = np.where(hi >= total, k, q)
+
+    def at(u: np.ndarray) -> np.ndarray:
+        return np.column_stack([np.interp(u, cum, base[:, 0]), np.interp(u, cum, base[:, 1])])
+
+    seg = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, k - 2)
+    d = base[seg + 1] - base[seg]
+    d /= np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-300)[:, None]
+    apex_pt = at(s) + amplitudes[:, None] * np.column_stack([-d[:, 1], d[:, 0]])
+    t1, t2 = at(lo), at(hi)
+    j = np.arange(k + 3)[None, :]
+    pp, qq = p[:, None], q[:, None]
+    src = np.clip(np.where(j < pp, j, j - 3), 0, k - 1)
+    out = base[src]
+    sel1, sel_a = j == pp, j == pp + 1
+    sel2 = (j >= pp + 2) & (j < qq + 3)
+    out = np.where(sel1[..., None], t1[:, None], out)
+    out = np.where(sel_a[..., None], apex_pt[:, None], out)
+    out = np.where(sel2[..., None], t2[:, None], out)
+    kept = np.maximum(p - 1, 0) + np.maximum(k - 1 - q, 0)
+    corners = kept + 1 + (lo > 0) + (hi < total)
+    return out, p + 1, corners.astype(int)
+
+
+def _quadratic_grid(top: float, n: int) -> np.ndarray:
+    """``n`` values in ``(0, top]``, quadratically spaced (fine near 0)."""
+    return top * (np.arange(1, n + 1) / n) ** 2
+
+
+def _pad(times: np.ndarray, points: np.ndarray, m: int) -> tuple[np.ndarray, np.ndarray]:
+    """Trajectories padded to ``m`` breakpoints by repeating the last one."""
+    extra = m - times.shape[1]
+    if extra <= 0:
+        return times, points
+    t = np.concatenate([times, np.repeat(times[:, -1:], extra, axis=1)], axis=1)
+    p = np.concatenate([points, np.repeat(points[:, -1:], extra, axis=1)], axis=1)
+    return t, p
+
+
+def _distances(
+    cand_t: np.ndarray, cand_p: np.ndarray, near_t: np.ndarray, near_p: np.ndarray
+) -> np.ndarray:
+    """Exact closest approach of every candidate to every near robot, ``(C, P)``."""
+    c, n = len(cand_t), len(near_t)
+    if n == 0 or c == 0:
+        return np.full((c, n), np.inf)
+    m = max(cand_t.shape[1], near_t.shape[1])
+    cand_t, cand_p = _pad(cand_t, cand_p, m)
+    near_t, near_p = _pad(near_t, near_p, m)
+    out = np.empty((c, n))
+    per = max(1, _PAIR_BLOCK // n)
+    for c0 in range(0, c, per):  # blocks of candidates: bounded memory
+        ct, cp = cand_t[c0 : c0 + per], cand_p[c0 : c0 + per]
+        legs = Legs(np.concatenate([near_t, ct]), np.concatenate([near_p, cp]))
+        ra = n + np.repeat(np.arange(len(ct)), n)
+        rb = np.tile(np.arange(n), len(ct))
+        d, _ = pair_closest(legs, ra, rb)
+        out[c0 : c0 + len(ct)] = d.reshape(len(ct), n)
+    return out
+
+
+@dataclass
+class _Choice:
+    """One robot's chosen candidate: polyline (any number of points) and dwell per point."""
+
+    path: np.ndarray
+    dwell: np.ndarray
+    clear: bool
+    detour: bool
+    over: bool = False
+    blocker: int = -1  # near robot (position in `near`) that blocks most, when not clear
+
+    @property
+    def arrival(self) -> float:
+        return float(polyline_lengths(self.path) + self.dwell.sum())
+
+
+class _Planner:
+    """State of one planning run: the arena, the robots' references, the planned trajectories."""
+
+    def __init__(
+        self, arena: Arena, n_waypoints: int, timing: str, max_wait: float, detour_cost: float
+    ) -> None:
+        self.arena = arena
+        self.detour_cost = detour_cost
+        xmin, ymin, xmax, ymax = arena.bounds
+        self._size = max(xmax - xmin, ymax - ymin)
+        self.n_wp = n_waypoints
+        self.timing = timing
+        self.max_wait = max_wait
+        self.sep = arena.min_separation
+        self.need = self.sep * (1.0 + MARGIN)
+        self.edges = prepare_edges(arena.edges)
+        n = arena.n_robots
+        self.base: list[np.ndarray] = []
+        self.ref = np.empty((n, n_waypoints + 2, 2))
+        for i in range(n):
+            _, path = shortest_path(arena, i)
+            if len(path) - 2 > n_waypoints:
+                path = merge_corners(arena, path, n_waypoints)
+            self.base.append(path)
+            self.ref[i, 0], self.ref[i, -1] = arena.starts[i], arena.targets[i]
+            self.ref[i, 1:-1] = reference_waypoints(path, n_waypoints)
+        self.ref_len = polyline_lengths(self.ref)
+        m = 2 * (n_waypoints + 2)
+        self.times = np.zeros((n, m))
+        self.points = np.zeros((n, m, 2))
+        self.lines = np.empty(n, dtype=object)
+
+    # -- near robots -------------------------------------------------------------------------
+    def near(self, planned: Sequence[int], path: np.ndarray, reach: float) -> np.ndarray:
+        """Planned robots whose polyline comes within ``reach`` of ``path``."""
+        if not len(planned):
+            return np.zeros(0, dtype=int)
+        idx = np.asarray(planned, dtype=int)
+        hit = shapely.dwithin(self.lines[idx], shapely.linestrings(path), reach)
+        return idx[hit]
+
+    def check(self, paths: np.ndarray, dwell: np.ndarray, near: np.ndarray) -> np.ndarray:
+        """Distances ``(C, P)`` of candidates (polylines ``(C, K, 2)``, dwell ``(C, K)``)."""
+        t, p = schedule(paths, dwell[:, 0], dwell[:, 1:-1])
+        return _distances(t, p, self.times[near], self.points[near])
+
+    # -- timing grids --------------------------------------------------------------------------
+    def dwell_grid(self, k: int, points: Sequence[int]) -> np.ndarray:
+        """Dwell candidates ``(C, k)``: none, a delay, a wait at one of ``points``, or both."""
+        rows = [np.zeros((1, k))]
+        if self.timing == "none":
+            return rows[0]
+        fine = _quadratic_grid(self.max_wait, 32)
+        coarse = _quadratic_grid(self.max_wait, 8)
+        d = np.zeros((len(fine), k))
+        d[:, 0] = fine
+        rows.append(d)
+        if self.timing == "waits":
+            for j in points:
+                w = np.zeros((len(fine), k))
+                w[:, j] = fine
+                rows.append(w)
+                both = np.zeros((len(coarse) ** 2, k))
+                both[:, 0] = np.repeat(coarse, len(coarse))
+                both[:, j] = np.tile(coarse, len(coarse))
+                rows.append(both)
+        return np.concatenate(rows)
+
+    def refine(self, path: np.ndarray, dwell: np.ndarray, near: np.ndarray) -> np.ndarray:
+        """Lower each nonzero entry of a clear dwell to its smallest clear value."""
+        dwell = dwell.copy()
+        for j in np.flatnonzero(dwell > 0):
+            lo, hi = 0.0, dwell[j]
+            for _ in range(2):  # two passes of 32 steps: resolution hi / 1024
+                vals = np.linspace(lo, hi, 33)
+                cand = np.repeat(dwell[None], len(vals), axis=0)
+                cand[:, j] = vals
+                paths = np.broadcast_to(path, (len(vals), *path.shape))
+                ok = self.check(paths, cand, near).min(axis=1, initial=np.inf) >= self.need
+                first = int(np.argmax(ok))  # ok[-1] holds: hi is clear
+                if first == 0:
+                    hi = vals[0]
+                    break
+                lo, hi = vals[first - 1], vals[first]
+            dwell[j] = hi
+        return dwell
+
+    # -- one robot -------------------------------------------------------------------------------
+    def tents(self, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Obstacle-free tent detours of robot ``i``'s base path: paths, apex index, corners."""
+        base = self.base[i]
+        total = float(polyline_lengths(base))
+        k = len(base)
+        if total <= 0:
+            return np.zeros((0, k + 3, 2)), np.zeros(0, int), np.zeros(0, int)
+        n_c = int(min(MAX_TENT_CENTRES, max(1, total / (0.5 * self.sep))))
+        centres = total * (np.arange(n_c) + 0.5) / n_c
+        amps = self.need * np.array(TENT_AMPLITUDES)
+        amps = np.concatenate([amps, -amps])
+        halves = self.sep * np.array(TENT_HALF_WIDTHS)
+        s, a, h = (g.ravel() for g in np.meshgrid(centres, amps, halves, indexing="ij"))
+        paths, apex, corners = tent_paths(base, s, a, h)
+        xmin, ymin, xmax, ymax = self.arena.bounds
+        top = paths[np.arange(len(paths)), apex]
+        ok = (top[:, 0] >= xmin) & (top[:, 0] <= xmax) & (top[:, 1] >= ymin) & (top[:, 1] <= ymax)
+        paths, apex, corners = paths[ok], apex[ok], corners[ok]
+        p, q = paths[:, :-1].reshape(-1, 2), paths[:, 1:].reshape(-1, 2)
+        inside = interior_length(p, q, self.edges).reshape(len(paths), -1).sum(axis=1)
+        free = inside <= 0.0
+        return paths[free], apex[free], corners[free]
+
+    def cost(self, i: int, length: np.ndarray, waited: np.ndarray) -> np.ndarray:
+        """Cost of candidates of robot ``i``: waits plus ``detour_cost`` times the extra length."""
+        return waited + self.detour_cost * np.maximum(length - self.ref_len[i], 0.0)
+
+    def wait_stage(self, i: int, path: np.ndarray, near: np.ndarray, detour: bool):
+        """Best clear timing of one polyline ``(K, 2)``: (choice or None, its cost, fallback)."""
+        k = len(path)
+        dwell = self.dwell_grid(k, range(1, k - 1))
+        d = self.check(np.broadcast_to(path, (len(dwell), k, 2)), dwell, near)
+        short = np.maximum(self.sep - d, 0.0).sum(axis=1)
+        j = int(np.argmin(short))
+        fallback = (float(short[j]), int(near[int(np.argmax(self.sep - d[j]))]), path, dwell[j])
+        clear = d.min(axis=1) >= self.need
+        if not clear.any():
+            return None, np.inf, fallback
+        best = int(np.argmin(np.where(clear, dwell.sum(axis=1), np.inf)))
+        dw = self.refine(path, dwell[best], near) if dwell[best].any() else dwell[best]
+        cost = float(self.cost(i, polyline_lengths(path), dw.sum()))
+        return _Choice(path, dw, True, detour), cost, fallback
+
+    def plan_robot(self, i: int, planned: Sequence[int]) -> tuple[_Choice, _Choice | None]:
+        """The chosen candidate of robot ``i`` and an alternative of the other kind, if any."""
+        ref = self.ref[i]
+        near = self.near(planned, ref, self.need)
+        if not len(near):
+            return _Choice(ref, np.zeros(len(ref)), True, False), None
+        wait, wait_cost, fallback = self.wait_stage(i, ref, near, False)
+        if wait is not None and wait_cost == 0:
+            return wait, None
+        options = [] if wait is None else [(wait_cost, wait)]
+        fallbacks = [fallback]
+        # the shortest path around the swept corridors of the robots it meets
+        d0 = self.check(ref[None], np.zeros((1, len(ref))), near)[0]
+        around = self.corridor_path(i, near[d0 < self.need])
+        if around is not None:
+            near_c = self.near(planned, around, self.need)
+            if len(near_c):
+                choice, cost, fb = self.wait_stage(i, around, near_c, True)
+                fallbacks.append(fb)
+            else:
+                choice = _Choice(around, np.zeros(len(around)), True, True)
+                cost = float(self.cost(i, polyline_lengths(around), 0.0))
+            if choice is not None:
+                options.append((cost, choice))
+        # tent detours of the shortest path
+        bound = min((c for c, _ in options), default=np.inf)
+        near_t = self.near(planned, self.base[i], self.need * (1.0 + max(TENT_AMPLITUDES)))
+        if len(near_t):
+            tent, cost, fb = self.tent_stage(i, near_t, bound)
+            if fb is not None:
+                fallbacks.append(fb)
+            if tent is not None:
+                options.append((cost, tent))
+        if not options:
+            short, blocker, path, dwell = min(fallbacks, key=lambda f: f[0])
+            return _Choice(path, dwell, False, path is not ref, blocker=blocker), None
+        options.sort(key=lambda o: (o[1].over, o[0]))
+        chosen = options[0][1]
+        other = [c for _, c in options[1:] if c.detour != chosen.detour and not c.over]
+        return chosen, (other[0] if other else None)
+
+    def corridor_path(self, i: int, others: np.ndarray) -> np.ndarray | None:
+        """Robot ``i``'s shortest path avoiding the swept corridors of ``others`` (waypoints).
+
+        Each corridor is the other robot's polyline grown to ``min_separation`` (as an
+        obstacle, before the arena's inflation), with discs around robot ``i``'s start and
+        target cut out (it must be able to leave and arrive). None when there is no such path.
+        """
+        if not len(others):
+            return None
+        grow = max(self.need - self.arena.inflation, 1e-9 * self._size)
+        keep = 1.2 * (self.need + self.arena.inflation)
+        ends = shapely.points(np.stack([self.arena.starts[i], self.arena.targets[i]]))
+        cut = shapely.union_all(shapely.buffer(ends, keep, quad_segs=4))
+        polys = []
+        for j in others:  # the few robots it meets
+            band = shapely.buffer(self.lines[j], grow, quad_segs=2).difference(cut)
+            for part in getattr(band, "geoms", [band]):
+                if part.geom_type == "Polygon" and not part.is_empty and part.area > 0:
+                    polys.append(shapely.Polygon(part.exterior))
+        if not polys:
+            return None
+        # a window around the shortest path: a path in it avoids every obstacle left out
+        base = self.base[i]
+        margin = max(8.0 * self.sep, 0.2 * float(polyline_lengths(base)))
+        xmin, ymin, xmax, ymax = self.arena.bounds
+        lo = np.maximum(base.min(axis=0) - margin, (xmin, ymin))
+        hi = np.minimum(base.max(axis=0) + margin, (xmax, ymax))
+        window = shapely.box(*lo, *hi)
+        inflated = np.array(self.arena.inflated, dtype=object)
+        hit = shapely.intersects(inflated, window) if len(inflated) else np.zeros(0, bool)
+        obstacles = [self.arena.obstacles[j] for j in np.flatnonzero(hit)]
+        polys = [p for p in polys if p.intersects(window)]
+        try:
+            sub = self.arena.with_(
+                bounds=(*lo, *hi),
+                obstacles=[*obstacles, *polys],
+                robots=[(self.arena.starts[i], self.arena.targets[i])],
+                name=None,
+                metadata={},
+            )
+            _, path = shortest_path(sub, 0)
+        except ValueError:
+            return None
+        if len(path) - 2 > self.n_wp:
+            path = merge_corners(sub, path, self.n_wp)
+        out = np.empty((self.n_wp + 2, 2))
+        out[0], out[-1] = path[0], path[-1]
+        out[1:-1] = reference_waypoints(path, self.n_wp)
+        p, q = out[:-1], out[1:]
+        if interior_length(p, q, self.edges).sum() > 0:
+            return None
+        return out
+
+    def tent_stage(self, i: int, near: np.ndarray, bound: float):
+        """Best clear tent of robot ``i`` cheaper than ``bound``: (choice, cost, fallback)."""
+        paths, apex, corners = self.tents(i)
+        if not len(paths):
+            return None, np.inf, None
+        k = paths.shape[1]
+        length = polyline_lengths(paths)
+        base_cost = self.cost(i, length, 0.0)
+        fallback = None
+        within = corners <= self.n_wp
+        for over, budget in enumerate((within, ~within)):
+            if not budget.any():
+                continue
+            P, A, C = paths[budget], apex[budget], base_cost[budget]
+            zero = np.zeros((len(P), k))
+            d = self.check(P, zero, near)
+            short = np.maximum(self.sep - d, 0.0).sum(axis=1)
+            j = int(np.argmin(short))
+            if fallback is None or short[j] < fallback[0]:
+                blocker = int(near[int(np.argmax(self.sep - d[j]))])
+                fallback = (float(short[j]), blocker, P[j], zero[j])
+            clear = d.min(axis=1) >= self.need
+            options = []
+            if clear.any():
+                c = int(np.argmin(np.where(clear, C, np.inf)))
+                options.append((C[c], P[c], zero[c]))
+            limit = min(bound, options[0][0] if options else np.inf)
+            cheap = np.flatnonzero(C < limit)
+            if self.timing != "none" and len(cheap):
+                grid = _quadratic_grid(self.max_wait, 24)
+                if len(cheap) * len(grid) > MAX_TIMED_TENTS:  # spread a subset over the path
+                    cheap = cheap[:: int(np.ceil(len(cheap) * len(grid) / MAX_TIMED_TENTS))]
+                g = len(grid)
+                for slot in [0] + ([1] if self.timing == "waits" else []):
+                    reps = np.repeat(cheap, g)
+                    dw = np.zeros((len(reps), k))
+                    col = np.zeros(len(reps), dtype=int) if slot == 0 else A[reps]
+                    dw[np.arange(len(reps)), col] = np.tile(grid, len(cheap))
+                    cost = C[reps] + dw.sum(axis=1)
+                    use = cost < limit
+                    if not use.any():
+                        continue
+                    reps, dw, cost = reps[use], dw[use], cost[use]
+                    ok = self.check(P[reps], dw, near).min(axis=1) >= self.need
+                    if ok.any():
+                        c = int(np.argmin(np.where(ok, cost, np.inf)))
+                        options.append((cost[c], P[reps[c]], dw[c]))
+                        limit = min(limit, cost[c])
+            if options:
+                _, path, dwell = min(options, key=lambda o: o[0])
+                if dwell.any():
+                    dwell = self.refine(path, dwell, near)
+                cost = float(self.cost(i, polyline_lengths(path), dwell.sum()))
+                return _Choice(path, dwell, True, True, over=bool(over)), cost, fallback
+        return None, np.inf, fallback
+
+    # -- storing -----------------------------------------------------------------------------
+    def finish(self, i: int, choice: _Choice) -> tuple[np.ndarray, float, np.ndarray, bool]:
+        """Robot ``i``'s choice as ``n_waypoints`` waypoints: path, delay, waits, over budget."""
+        path, dwell = choice.path, choice.dwell
+        keep = np.ones(len(path), dtype=bool)
+        keep[1:] = np.any(path[1:] != path[:-1], axis=1)
+        # dwell of a removed duplicate goes to the point it repeats
+        owner = np.maximum.accumulate(np.where(keep, np.arange(len(path)), 0))
+        dw = np.zeros(len(path))
+        np.add.at(dw, owner, dwell)
+        path, dw = path[keep], dw[keep]
+        over = len(path) - 2 > self.n_wp
+        if over:
+            merged = merge_corners(self.arena, path, self.n_wp)
+            same = np.all(merged[:, None] == path[None], axis=2)  # (k', k): surviving points
+            dw = np.where(same.any(axis=1), dw[np.argmax(same, axis=1)], 0.0)
+            path = merged
+        full = np.empty((self.n_wp + 2, 2))
+        full[0], full[-1] = path[0], path[-1]
+        full[1:-1] = reference_waypoints(path, self.n_wp)
+        waits = np.zeros(self.n_wp)
+        pos = 1
+        for j in range(1, len(path) - 1):  # corners of one robot: at most n_waypoints
+            hits = np.flatnonzero(np.all(full[pos:-1] == path[j], axis=1))
+            if len(hits):
+                pos += int(hits[0])
+                waits[pos - 1] += dw[j]
+                pos += 1
+        t, p = schedule(full, dw[0], waits)
+        self.times[i], self.points[i] = t, p
+        self.lines[i] = shapely.linestrings(full)
+        return full, float(dw[0]), waits, over or choice.over
+
+
+def _default_order(planner: _Planner) -> np.ndarray:
+    return np.lexsort((np.arange(len(planner.ref_len)), -planner.ref_len))
+
+
+def prioritized_plan(
+    arena: Arena,
+    n_waypoints: int,
+    *,
+    timing: str = "waits",
+    order: Sequence[int] | str | None = None,
+    max_wait: float | None = None,
+    max_restarts: int = 20,
+    detour_cost: float = 2.0,
+    rng: np.random.Generator | None = None,
+) -> Plan:
+    """Plan robots one at a time, each clear of those planned before it (see the module doc).
+
+    Parameters
+    ----------
+    arena : Arena
+    n_waypoints : int
+        Interior waypoints per robot, ``>= 1``.
+    timing : {"none", "departure", "waits"}, default "waits"
+        What a robot may do besides detouring: nothing (the paper's model), a departure delay,
+        or a delay and waits at its waypoints.
+    order : sequence of int, "random" or None, default None
+        Priority order (a permutation of the robots); ``"random"`` draws one from ``rng``;
+        None: longest shortest path first.
+    max_wait : float, optional
+        Largest delay or wait; default ``max(xmax - xmin, ymax - ymin)`` (as
+        :class:`problems.problem.MultiRobotPathProblem`).
+    max_restarts : int, default 20
+        Most order changes after a robot could not be cleared, ``>= 0``.
+    detour_cost : float, default 2.0
+        A robot's candidates are ranked by ``waits + detour_cost * extra length`` (extra over
+        its shortest path), ``>= 0``: 1 is the earliest arrival; larger values prefer waiting
+        (less length, later arrivals).
+    rng : numpy.random.Generator, optional
+        Only for ``order="random"``.
+
+    Returns
+    -------
+    Plan
+
+    Raises
+    ------
+    ValueError
+        Naming the bad parameter (``arena``, ``n_waypoints``, ``timing``, ``order``,
+        ``max_wait``, ``max_restarts``, ``detour_cost``, ``rng``).
+
+    Examples
+    --------
+    >>> from problems import load_arena
+    >>> plan = prioritized_plan(load_arena("crossing10"), 4)
+    >>> plan.feasible, plan.paths.shape
+    (True, (10, 6, 2))
+    """
+    if not isinstance(arena, Arena):
+        raise ValueError(f"arena must be an Arena, got {type(arena).__name__}")
+    if isinstance(n_waypoints, bool) or not isinstance(n_waypoints, (int, np.integer)):
+        raise ValueError(f"n_waypoints must be an integer >= 1, got {n_waypoints!r}")
+    if n_waypoints < 1:
+        raise ValueError(f"n_waypoints must be >= 1, got {n_waypoints}")
+    if timing not in TIMINGS:
+        raise ValueError(f"timing must be one of {TIMINGS}, got {timing!r}")
+    if isinstance(max_restarts, bool) or not isinstance(max_restarts, (int, np.integer)):
+        raise ValueError(f"max_restarts must be an integer >= 0, got {max_restarts!r}")
+    if max_restarts < 0:
+        raise ValueError(f"max_restarts must be >= 0, got {max_restarts}")
+    xmin, ymin, xmax, ymax = arena.bounds
+    if max_wait is None:
+        max_wait = max(xmax - xmin, ymax - ymin)
+    if isinstance(max_wait, bool) or not isinstance(max_wait, (int, float, np.number)):
+        raise ValueError(f"max_wait must be a number > 0, got {max_wait!r}")
+    if not (math.isfinite(max_wait) and max_wait > 0):
+        raise ValueError(f"max_wait must be finite and > 0, got {max_wait!r}")
+    if isinstance(detour_cost, bool) or not isinstance(detour_cost, (int, float, np.number)):
+        raise ValueError(f"detour_cost must be a number >= 0, got {detour_cost!r}")
+    if not (math.isfinite(detour_cost) and detour_cost >= 0):
+        raise ValueError(f"detour_cost must be finite and >= 0, got {detour_cost!r}")
+    if rng is not None and not isinstance(rng, np.random.Generator):
+        raise ValueError(f"rng must be a numpy.random.Generator or None, got {type(rng).__name__}")
+    n = arena.n_robots
+    planner = _Planner(arena, int(n_waypoints), timing, float(max_wait), float(detour_cost))
+    if order is None:
+        seq = [int(r) for r in _default_order(planner)]
+    elif isinstance(order, str):
+        if order != "random":
+            raise ValueError(f"order must be a permutation, 'random' or None, got {order!r}")
+        if rng is None:
+            raise ValueError("rng: order='random' needs a numpy.random.Generator")
+        seq = [int(r) for r in rng.permutation(n)]
+    else:
+        seq = [int(r) for r in np.asarray(order).ravel()]
+        if sorted(seq) != list(range(n)):
+            raise ValueError(f"order must be a permutation of range({n}), got {list(order)!r}")
+    return _run(planner, seq, max_restarts)
+
+
+def _run(planner: _Planner, seq: list[int], max_restarts: int) -> Plan:
+    n, n_wp = planner.arena.n_robots, planner.n_wp
+    paths = np.empty((n, n_wp + 2, 2))
+    delays = np.zeros(n)
+    waits = np.zeros((n, n_wp))
+    over: dict[int, bool] = {}
+    alts: dict[int, tuple] = {}
+    restarts, start, moves = 0, 0, set()
+    while True:
+        failed = None
+        for pos in range(start, n):
+            i = seq[pos]
+            choice, alt = planner.plan_robot(i, seq[:pos])
+            if not choice.clear and choice.blocker >= 0 and restarts < max_restarts:
+                target = seq.index(choice.blocker)
+                if target < pos and (i, choice.blocker) not in moves:
+                    failed = (pos, i, target)
+                    break
+            paths[i], delays[i], waits[i], over[i] = planner.finish(i, choice)
+            alts.pop(i, None)
+            if alt is not None:
+                alts[i] = alt
+        if failed is None:
+            break
+        pos, i, target = failed
+        moves.add((i, seq[target]))
+        seq = seq[:target] + [i] + [r for r in seq[target:] if r != i]
+        restarts += 1
+        start = target
+    alternatives = []
+    for i, alt in sorted(alts.items()):
+        state = (planner.times[i].copy(), planner.points[i].copy(), planner.lines[i])
+        full, d0, w, _ = planner.finish(i, alt)
+        alternatives.append((i, full, d0, w))
+        planner.times[i], planner.points[i], planner.lines[i] = state
+    conflicts, inside = check_plan(planner.arena, paths, delays, waits)
+    return Plan(
+        paths=paths,
+        delays=delays,
+        waits=waits,
+        order=np.asarray(seq),
+        feasible=not len(conflicts) and not len(inside),
+        conflicts=conflicts,
+        in_obstacles=inside,
+        over_corners=tuple(sorted(i for i, o in over.items() if o)),
+        restarts=restarts,
+        alternatives=tuple(alternatives),
+    )
+
+
+# --- sampling -----------------------------------------------------------------------------------
+#: Plans kept by :class:`PrioritizedSampling`, keyed by the arena and the planning options.
+_PLANS: OrderedDict[tuple, Plan] = OrderedDict()
+_PLANS_KEPT = 8
+
+
+def _cached_plan(key: tuple, make: Any) -> Plan:
+    plan = _PLANS.get(key)
+    if plan is None:
+        plan = make()
+        _PLANS[key] = plan
+        while len(_PLANS) > _PLANS_KEPT:
+            _PLANS.popitem(last=False)
+    _PLANS.move_to_end(key)
+    return plan
+
+
+def _fraction(value: Any, what: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.number)):
+        raise ValueError(f"{what} must be a number in [0, 1], got {value!r}")
+    if not 0.0 <= float(value) <= 1.0:
+        raise ValueError(f"{what} must lie in [0, 1], got {value!r}")
+    return float(value)
+
+
+class PrioritizedSampling(Sampling):
+    """Initial population: a prioritized plan (:func:`prioritized_plan`) and perturbations of it.
+
+    Works with any problem exposing ``arena``, ``n_waypoints``, ``timing``, ``max_wait`` and
+    ``encode(paths, delays, waits)``, such as :class:`problems.problem.MultiRobotPathProblem`.
+    The plan is made with the problem's timing model and ``max_wait`` and cached (by arena,
+    ``n_waypoints``, timing and options; the last few plans are kept), so sampling twice, or
+    from a deep copy of the algorithm, does not plan again.
+
+    Population of ``N``:
+
+    * ``max(1, round(fraction_exact * N))`` exact copies of the plan;
+    * ``round(fraction_variants * N)`` *variants* (when the plan has alternatives): robots
+      that detoured take their best clear wait instead, and robots that waited their best
+      clear detour, each robot with probability 1/2 (the first variant swaps them all); they
+      trade time for length and may conflict with robots planned after them;
+    * the rest: the plan with ``robots_changed`` random robots perturbed: Gaussian noise of
+      standard deviation ``sigma * size`` (``size = max(xmax - xmin, ymax - ymin)``) on their
+      waypoints and, in a timed model, on their delay and waits (clipped to
+      ``[0, max_wait]``); waypoints are clipped to the bounds. The other robots keep the plan,
+      so these individuals stay nearly conflict-free.
+
+    Parameters
+    ----------
+    sigma : float, default 0.01
+        Noise relative to the arena size, ``>= 0``.
+    fraction_exact : float, default 0.1
+        In ``[0, 1]``.
+    fraction_variants : float, default 0.1
+        In ``[0, 1]``; ``fraction_exact + fraction_variants <= 1``.
+    robots_changed : int, default 2
+        Robots perturbed per perturbed individual, ``>= 1`` (at most all robots).
+    order, max_restarts, detour_cost
+        Passed to :func:`prioritized_plan` (``order`` a permutation or None).
+
+    Raises
+    ------
+    ValueError
+        Naming the bad parameter.
+
+    Notes
+    -----
+    All randomness comes from the ``random_state`` that pymoo passes to ``do``; nothing is
+    evaluated here.
+
+    Examples
+    --------
+    >>> from pymoo.algorithms.moo.nsga2 import NSGA2  # doctest: +SKIP
+    >>> algorithm = NSGA2(pop_size=40, sampling=PrioritizedSampling())  # doctest: +SKIP
+    """
+
+    def __init__(
+        self,
+        sigma: float = 0.01,
+        fraction_exact: float = 0.1,
+        fraction_variants: float = 0.1,
+        robots_changed: int = 2,
+        *,
+        order: Sequence[int] | None = None,
+        max_restarts: int = 20,
+        detour_cost: float = 2.0,
+    ) -> None:
+        super().__init__()
+        if isinstance(sigma, bool) or not isinstance(sigma, (int, float, np.number)):
+            raise ValueError(f"sigma must be a finite number >= 0, got {sigma!r}")
+        if not (math.isfinite(sigma) and sigma >= 0):
+            raise ValueError(f"sigma must be a finite number >= 0, got {sigma!r}")
+        self.sigma = float(sigma)
+        self.fraction_exact = _fraction(fraction_exact, "fraction_exact")
+        self.fraction_variants = _fraction(fraction_variants, "fraction_variants")
+        if self.fraction_exact + self.fraction_variants > 1.0:
+            raise ValueError(
+                f"fraction_exact + fraction_variants must be <= 1, got "
+                f"{self.fraction_exact} + {self.fraction_variants}"
+            )
+        if isinstance(robots_changed, bool) or not isinstance(robots_changed, (int, np.integer)):
+            raise ValueError(f"robots_changed must be an integer >= 1, got {robots_changed!r}")
+        if robots_changed < 1:
+            raise ValueError(f"robots_changed must be >= 1, got {robots_changed}")
+        if isinstance(order, str):
+            raise ValueError(f"order must be a permutation or None, got {order!r}")
+        self.robots_changed = int(robots_changed)
+        self.order = None if order is None else tuple(int(r) for r in np.asarray(order).ravel())
+        self.max_restarts = max_restarts
+        self.detour_cost = detour_cost
+
+    def plan(self, problem: Any) -> Plan:
+        """The (cached) prioritized plan for ``problem``.
+
+        Parameters
+        ----------
+        problem : object
+            Exposes ``arena``, ``n_waypoints``, ``timing`` and ``max_wait``.
+
+        Returns
+        -------
+        Plan
+        """
+        arena, n_wp = problem.arena, int(problem.n_waypoints)
+        timing = getattr(problem, "timing", "none")
+        max_wait = getattr(problem, "max_wait", None)
+        key = (arena, n_wp, timing, max_wait, self.order, self.max_restarts, self.detour_cost)
+        return _cached_plan(
+            key,
+            lambda: prioritized_plan(
+                arena,
+                n_wp,
+                timing=timing,
+                order=self.order,
+                max_wait=max_wait,
+                max_restarts=self.max_restarts,
+                detour_cost=self.detour_cost,
+            ),
+        )
+
+    def _do(
+        self,
+        problem: Any,
+        n_samples: int,
+        *args: Any,
+        random_state: np.random.Generator | int | None = None,
+        **kwargs: Any,
+    ) -> np.ndarray:
+        rng = np.random.default_rng(random_state)
+        n = int(n_samples)
+        plan = self.plan(problem)
+        timing = getattr(problem, "timing", "none")
+        n_rob = len(plan.paths)
+        paths = np.repeat(plan.paths[None], n, axis=0)
+        delays = np.repeat(plan.delays[None], n, axis=0)
+        waits = np.repeat(plan.waits[None], n, axis=0)
+        n_exact = min(n, max(1, round(self.fraction_exact * n)))
+        n_var = min(n - n_exact, round(self.fraction_variants * n)) if plan.alternatives else 0
+        if n_var:
+            robots = np.array([a[0] for a in plan.alternatives])
+            swap = rng.random((n_var, len(robots))) < 0.5
+            swap[0] = True
+            sl = slice(n_exact, n_exact + n_var)
+            alt_paths = np.stack([a[1] for a in plan.alternatives])
+            alt_delays = np.array([a[2] for a in plan.alternatives])
+            alt_waits = np.stack([a[3] for a in plan.alternatives])
+            paths[sl, robots] = np.where(swap[..., None, None], alt_paths, paths[sl, robots])
+            delays[sl, robots] = np.where(swap, alt_delays, delays[sl, robots])
+            waits[sl, robots] = np.where(swap[..., None], alt_waits, waits[sl, robots])
+        rest = slice(n_exact + n_var, n)
+        n_pert = n - n_exact - n_var
+        if n_pert:
+            xmin, ymin, xmax, ymax = problem.arena.bounds
+            scale = self.sigma * max(xmax - xmin, ymax - ymin)
+            k = min(self.robots_changed, n_rob)
+            pick = np.argsort(rng.random((n_pert, n_rob)), axis=1)[:, :k]
+            mask = np.zeros((n_pert, n_rob), dtype=bool)
+            np.put_along_axis(mask, pick, True, axis=1)
+            inner = paths[rest, :, 1:-1]
+            inner += mask[..., None, None] * rng.normal(0.0, scale, size=inner.shape)
+            np.clip(inner[..., 0], xmin, xmax, out=inner[..., 0])
+            np.clip(inner[..., 1], ymin, ymax, out=inner[..., 1])
+            paths[rest, :, 1:-1] = inner
+            top = float(getattr(problem, "max_wait", np.inf))
+            if timing != "none":
+                delays[rest] += mask * rng.normal(0.0, scale, size=(n_pert, n_rob))
+                np.clip(delays[rest], 0.0, top, out=delays[rest])
+            if timing == "waits":
+                noise = rng.normal(0.0, scale, size=waits[rest].shape)
+                waits[rest] += mask[..., None] * noise
+                np.clip(waits[rest], 0.0, top, out=waits[rest])
+        if timing == "none":
+            x = problem.encode(paths)
+        elif timing == "departure":
+            x = problem.encode(paths, delays)
+        else:
+            x = problem.encode(paths, delays, waits)
+        return np.asarray(x, dtype=float)
