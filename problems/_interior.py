@@ -21,6 +21,8 @@ RTOL = 1e-10
 BLOCK = 1 << 15
 #: Segments per chunk.
 SEGMENTS = 8192
+#: Up to this many (segment, ring) box tests per chunk are done densely; beyond, by sorting.
+DENSE_PAIRS = 1 << 18
 
 
 def _as_segments(p: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -46,7 +48,8 @@ def interior_length(p: np.ndarray, q: np.ndarray, edges: np.ndarray | PreparedEd
     scale = max(pe.scale, float(np.abs(p).max()), float(np.abs(q).max()))
     eps = RTOL * scale
     # chunks of segments keep every temporary small (cache-resident, no fresh mmap pages)
-    step = max(1, min(SEGMENTS, BLOCK * 4 // max(len(pe.bbox), 1)))
+    n_groups = max(len(pe.bbox), 1)
+    step = SEGMENTS if SEGMENTS * n_groups > DENSE_PAIRS else max(1, BLOCK * 4 // n_groups)
     for s0 in range(0, n_seg, step):
         out[s0 : s0 + step] = _chunk_length(p[s0 : s0 + step], q[s0 : s0 + step], pe, eps)
     return out
@@ -72,17 +75,56 @@ def _chunk_length(p: np.ndarray, q: np.ndarray, pe: PreparedEdges, eps: float) -
     return out
 
 
+def _box_pairs(seg: _Segments, box: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(segment, group) pairs whose bounding boxes overlap (closed boxes), ordered by segment."""
+    live = seg.live
+    if len(seg.lo_x) * len(box) <= DENSE_PAIRS:  # few: one dense comparison
+        hit = (
+            (seg.lo_x[:, None] <= box[None, :, 2])
+            & (seg.hi_x[:, None] >= box[None, :, 0])
+            & (seg.lo_y[:, None] <= box[None, :, 3])
+            & (seg.hi_y[:, None] >= box[None, :, 1])
+            & live[:, None]
+        )
+        return np.divmod(np.flatnonzero(hit), len(box))
+    # many rings (a warehouse of shelves): per axis, the rings sorted by their low side; a
+    # segment's candidates on that axis are one contiguous run of that order (low side within
+    # [segment low - widest ring, segment high]); each segment takes the axis with the shorter
+    # run, so rings far from a segment cost nothing
+    lows, highs = (seg.lo_x, seg.lo_y), (seg.hi_x, seg.hi_y)
+    best = None
+    for k in (0, 1):
+        order = np.argsort(box[:, k], kind="stable")
+        key = box[order, k]
+        widest = float((box[:, k + 2] - box[:, k]).max())
+        start = np.searchsorted(key, lows[k] - widest, side="left")
+        end = np.searchsorted(key, highs[k], side="right")
+        count = np.where(live, end - start, 0)
+        if best is None:
+            best = [order, start, count, np.zeros(len(count), dtype=np.int64)]
+        else:
+            use = count < best[2]
+            best[1] = np.where(use, start, best[1])
+            best[2] = np.where(use, count, best[2])
+            best[3] = use.astype(np.int64)
+            best.append(order)
+    order_x, start, count, axis, order_y = best
+    sg = np.repeat(np.arange(len(count)), count)
+    pos = np.arange(len(sg)) - np.repeat(np.cumsum(count) - count, count) + start.take(sg)
+    gg = np.where(axis.take(sg) == 1, order_y.take(pos), order_x.take(pos))
+    hit = (
+        (seg.lo_x.take(sg) <= box[gg, 2])
+        & (seg.hi_x.take(sg) >= box[gg, 0])
+        & (seg.lo_y.take(sg) <= box[gg, 3])
+        & (seg.hi_y.take(sg) >= box[gg, 1])
+    )
+    return sg[hit], gg[hit]
+
+
 def _candidate_pairs(seg: _Segments, pe: PreparedEdges, eps: float):
     """(segment, group) pairs whose segment meets the group's bounding box (or open chains)."""
     box = pe.bbox
-    hit = (
-        (seg.lo_x[:, None] <= box[None, :, 2])
-        & (seg.hi_x[:, None] >= box[None, :, 0])
-        & (seg.lo_y[:, None] <= box[None, :, 3])
-        & (seg.hi_y[:, None] >= box[None, :, 1])
-        & seg.live[:, None]
-    )
-    sg, gg = np.divmod(np.flatnonzero(hit), len(box))
+    sg, gg = _box_pairs(seg, box)
     keep = _segment_meets_box(seg, sg, box.take(gg, axis=0), eps) | ~pe.cullable.take(gg)
     sg, gg = sg[keep], gg[keep]
     if not pe.cullable.all():  # open chains are never culled

@@ -52,10 +52,11 @@ class Legs:
         times = times + 0.0  # no -0.0: the bit patterns of the keys must sort like the values
         seg = np.diff(points, axis=1)
         dt = np.diff(times, axis=1)
-        inv = 1.0 / np.where(dt > 0, dt, 1.0)  # velocity 0 on legs of zero duration
+        step = np.where(dt > 0, dt, 1.0)  # velocity 0 on legs of zero duration
         vel = np.zeros((b, m), dtype=complex)
-        vel.real[:, :-1] = np.where(dt > 0, seg[..., 0] * inv, 0.0)
-        vel.imag[:, :-1] = np.where(dt > 0, seg[..., 1] * inv, 0.0)
+        # seg / dt, not seg * (1 / dt): a wait of subnormal duration has 1 / dt = inf
+        vel.real[:, :-1] = np.where(dt > 0, seg[..., 0] / step, 0.0)
+        vel.imag[:, :-1] = np.where(dt > 0, seg[..., 1] / step, 0.0)
         origin = np.empty((b, m), dtype=complex)
         origin.real = points[..., 0]
         origin.imag = points[..., 1]

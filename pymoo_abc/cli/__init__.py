@@ -9,6 +9,7 @@ exit status 2.
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from collections.abc import Sequence
 
@@ -17,23 +18,61 @@ from .errors import CliError
 __all__ = ["main", "build_parser", "CliError"]
 
 
-def _int_at_least(low: int):
-    """An argparse type: an integer >= ``low``, with a one-line error otherwise."""
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose usage errors are one line (the usage is in ``--help``)."""
+
+    def error(self, message: str):  # noqa: D102
+        self.exit(2, f"{self.prog}: error: {message} (see `{self.prog} --help`)\n")
+
+
+def _int_between(low: int, high: int | None = None):
+    """An argparse type: an integer in ``[low, high]``, with a one-line error otherwise.
+
+    Integral numbers in exponent notation (``1e5``) are accepted.
+    """
 
     def parse(text: str) -> int:
         try:
             value = int(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+            try:
+                number = float(text)
+            except ValueError:
+                raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+            if not (math.isfinite(number) and number.is_integer()):
+                raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+            if high is not None and number > high:
+                raise argparse.ArgumentTypeError(f"must be at most {high}, got {text}") from None
+            value = int(number)
         if value < low:
             raise argparse.ArgumentTypeError(f"must be at least {low}, got {value}")
+        if high is not None and value > high:
+            raise argparse.ArgumentTypeError(f"must be at most {high}, got {value}")
         return value
 
     return parse
 
 
+def _int_at_least(low: int):
+    """An argparse type: an integer >= ``low``, with a one-line error otherwise."""
+    return _int_between(low)
+
+
+def _seconds(text: str) -> float:
+    """An argparse type: a finite number of seconds > 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number of seconds: {text!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be a positive number of seconds, got {text}")
+    return value
+
+
 _positive_int = _int_at_least(1)
 _nonneg_int = _int_at_least(0)
+#: Seeds pymoo accepts (``numpy.random.seed``: 0 to 2**32 - 1).
+_seed = _int_between(0, 2**32 - 1)
 
 
 def _names(text: str) -> list[str]:
@@ -46,9 +85,10 @@ def _flatten(values) -> list[str]:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``pymoo-abc`` command."""
+    from .bench import MAX_N_EVAL, MAX_SEEDS, MAX_WORKERS
     from .solve import DEFAULT_ALGORITHM, DEFAULT_N_EVAL, DEFAULT_SEED
 
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="pymoo-abc",
         description="AMOABC for pymoo: solve multi-robot path-planning arenas, benchmark "
         "against NSGA-II and MOEA/D, reproduce the paper.",
@@ -78,11 +118,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--n-eval",
-        type=_positive_int,
+        type=_int_between(1, MAX_N_EVAL),
         default=DEFAULT_N_EVAL,
         help=f"evaluation budget (default {DEFAULT_N_EVAL})",
     )
-    p.add_argument("--seed", type=int, default=DEFAULT_SEED, help="random seed (default 1)")
+    p.add_argument("--seed", type=_seed, default=DEFAULT_SEED, help="random seed (default 1)")
     p.add_argument(
         "--waypoints",
         type=_positive_int,
@@ -92,10 +132,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--sampling",
-        choices=("detour", "reference", "random"),
-        default="detour",
-        help="initial population (default detour: exact shortest paths, detours where robots "
-        "meet, perturbations)",
+        choices=("prioritized", "detour", "reference", "random"),
+        default="prioritized",
+        help="initial population (default prioritized: prioritized planning with waits and "
+        "detours, and perturbations of that plan)",
     )
     p.add_argument("--json", metavar="OUT.json", help="write the whole front as JSON")
     p.add_argument("--plot", metavar="OUT.png", help="plot the front and its extreme solutions")
@@ -119,12 +159,22 @@ def build_parser() -> argparse.ArgumentParser:
         help="arena names/files and pymoo problems (zdt1, dtlz2, ...)",
     )
     b.add_argument("--algorithms", "-a", nargs="+", required=True, help="algorithm names")
-    b.add_argument("--seeds", type=_positive_int, required=True, help="seeds 1..N per pair")
-    b.add_argument("--n-eval", type=_positive_int, required=True, help="evaluations per run")
+    b.add_argument(
+        "--seeds",
+        type=_int_between(1, MAX_SEEDS),
+        required=True,
+        help=f"seeds 1..N per pair (N <= {MAX_SEEDS})",
+    )
+    b.add_argument(
+        "--n-eval",
+        type=_int_between(1, MAX_N_EVAL),
+        required=True,
+        help=f"evaluations per run (<= {MAX_N_EVAL:.0e})",
+    )
     b.add_argument("--out", required=True, metavar="DIR", help="output directory")
     b.add_argument(
         "--workers",
-        type=_positive_int,
+        type=_int_between(1, MAX_WORKERS),
         default=None,
         help="local worker processes (default: all cores)",
     )
@@ -136,17 +186,18 @@ def build_parser() -> argparse.ArgumentParser:
     )
     b.add_argument(
         "--sampling",
-        choices=("detour", "reference", "random"),
-        default="detour",
+        choices=("prioritized", "detour", "reference", "random"),
+        default="prioritized",
         help="initial population on arena problems, the same for every algorithm (default "
-        "detour: exact shortest paths, detours where robots meet, perturbations)",
+        "prioritized: prioritized planning with waits and detours, and perturbations of it)",
     )
     b.add_argument(
         "--connect-timeout",
-        type=float,
+        type=_seconds,
         default=10.0,
         metavar="SECONDS",
-        help="how long to wait for the Dask scheduler (default 10)",
+        help="how long to wait for the Dask scheduler, and for a worker when none is "
+        "connected (default 10)",
     )
     b.add_argument("--no-progress", action="store_true", help="no progress bar")
 
@@ -249,7 +300,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     Returns
     -------
     int
-        Exit status: 0 success, 1 a run failed, 2 a usage error (one line on stderr).
+        Exit status: 0 success, 1 a run failed (or was lost), 2 a usage error (one line on
+        stderr), 130 interrupted (Ctrl-C).
     """
     parser = build_parser()
     try:

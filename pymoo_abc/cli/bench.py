@@ -1,9 +1,19 @@
-"""``pymoo-abc bench``: every (problem, algorithm, seed) run, resumable, local or on Dask."""
+"""``pymoo-abc bench``: every (problem, algorithm, seed) run, resumable, local or on Dask.
+
+One writer per output directory (an exclusive lock, :mod:`pymoo_abc.cli.lock`). Finished runs
+are never lost: a run's row is written only after its files, a failed or lost run (its worker
+died, the Dask cluster went away) is reported by name and the summary of what finished is still
+written (exit status 1), and Ctrl-C keeps every finished row (exit status 130). Rerunning the
+same command resumes.
+"""
 
 from __future__ import annotations
 
+import contextlib
 import json
+import math
 import os
+import signal
 import sys
 from collections.abc import Iterable, Iterator
 from pathlib import Path
@@ -12,7 +22,7 @@ import numpy as np
 
 from .errors import CliError
 from .progress import Progress
-from .registry import get_algorithm_spec, get_problem_spec
+from .registry import get_algorithm_spec, get_problem_spec, is_arena_file
 from .run import Outcome, Task, run_task
 from .store import (
     HISTORY_COLUMNS,
@@ -20,26 +30,51 @@ from .store import (
     atomic_write_json,
     atomic_write_text,
     csv_text,
+    is_finite_number,
+    remove_stale_tmp,
     write_front,
 )
+
+#: Largest evaluation budget of one run.
+MAX_N_EVAL = 10**8
+#: Largest number of seeds per (problem, algorithm).
+MAX_SEEDS = 10**4
+#: Largest number of runs of one benchmark (problems x algorithms x seeds).
+MAX_RUNS = 10**5
+#: Largest number of local worker processes.
+MAX_WORKERS = 256
+
+#: Exit status after Ctrl-C (128 + SIGINT, as a shell reports it).
+EXIT_INTERRUPTED = 130
+
+
+def _read_json(path: Path) -> dict:
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except UnicodeDecodeError:
+        raise CliError(f"{path} is not UTF-8 text") from None
+    except json.JSONDecodeError as exc:
+        raise CliError(f"{path} is not valid JSON: {exc}") from None
+    if not isinstance(data, dict):
+        raise CliError(f"{path} is not a JSON object")
+    return data
 
 
 def fix_references(problems: list[str], out: Path) -> dict:
     """Compute (or check) every problem's reference point and write ``reference.json`` first.
 
-    An existing ``reference.json`` is kept; a problem already in it must get the same point
-    (otherwise the directory holds results judged differently and a CliError says so).
+    An existing ``reference.json`` is kept and merged (entries of other problems are never
+    dropped); a problem already in it must get the same point (otherwise the directory holds
+    results judged differently and a CliError says so). The file is replaced atomically.
     """
     path = out / "reference.json"
-    refs: dict = {}
-    if path.exists():
-        try:
-            refs = json.loads(path.read_text())
-        except json.JSONDecodeError as exc:
-            raise CliError(f"{path} is not valid JSON: {exc}") from None
+    refs = _read_json(path) if path.exists() else {}
+    new: dict = {}
     for name in problems:
         spec = get_problem_spec(name)
         point, rule = spec.reference_point()
+        if not np.all(np.isfinite(point)):
+            raise CliError(f"problem {spec.name}: reference point {list(point)} is not finite")
         problem = spec.build()
         entry = {
             "ref_point": [float(v) for v in point],
@@ -55,20 +90,21 @@ def fix_references(problems: list[str], out: Path) -> dict:
                 f"{path}: problem {spec.name} has reference point {old['ref_point']} but now "
                 f"gives {entry['ref_point']}; use a new --out directory"
             )
-        refs[spec.name] = old or entry
-    atomic_write_json(path, refs)
-    return refs
+        new[spec.name] = old or entry
+    if path.exists():  # merge with what is on disk now, never drop an entry
+        refs = _read_json(path)
+    merged = {**refs, **{k: v for k, v in new.items() if k not in refs}}
+    if merged != refs or not path.exists():
+        atomic_write_json(path, merged)
+    return merged
 
 
-def check_budget(out: Path, n_eval: int, sampling: str = "detour") -> None:
+def check_budget(out: Path, n_eval: int, sampling: str = "prioritized") -> None:
     """Record budget and sampling in ``bench.json``; others in an existing DIR are an error."""
     path = out / "bench.json"
     new = {"n_eval": n_eval, "sampling": sampling}
     if path.exists():
-        try:
-            old = json.loads(path.read_text())
-        except json.JSONDecodeError as exc:
-            raise CliError(f"{path} is not valid JSON: {exc}") from None
+        old = _read_json(path)
         for key, value in new.items():
             flag = "--" + key.replace("_", "-")
             if old.get(key, value) != value:
@@ -81,18 +117,23 @@ def check_budget(out: Path, n_eval: int, sampling: str = "detour") -> None:
 
 
 def completed(out: Path) -> set[tuple[str, str, int]]:
-    """Keys of the runs already finished in ``out``; stale rows (missing files) are dropped."""
+    """Keys of the runs already finished in ``out``.
+
+    Dropped (and so run again): a torn last line, rows whose front or history file is missing,
+    rows with a non-finite HV and repeated keys (the first row is kept). A malformed
+    ``runs.csv`` raises :class:`~pymoo_abc.cli.store.RunsFileError`.
+    """
     runs = RunsFile(out / "runs.csv")
-    rows = runs.rows()
+    rows, torn = runs.load()
     keep, done = [], set()
     for r in rows:
         key = (r["problem"], r["algorithm"], int(r["seed"]))
         name = f"{key[0]}__{key[1]}__{key[2]}.csv"
         ok = (out / "fronts" / name).exists() and (out / "history" / name).exists()
-        if ok and key not in done:
+        if ok and key not in done and is_finite_number(r["hv"]):
             keep.append(r)
             done.add(key)
-    if runs.path.exists() and len(keep) != len(rows):
+    if runs.path.exists() and (torn or len(keep) != len(rows)):
         runs.rewrite(keep)
     return done
 
@@ -108,40 +149,43 @@ def save_outcome(out: Path, outcome: Outcome) -> None:
 def _safe_run(task: Task):
     """Run a task, returning the exception instead of raising it (one failure stops nothing)."""
     try:
-        return run_task(task)
+        outcome = run_task(task)
     except Exception as exc:  # noqa: BLE001 - reported by the caller
-        return RunFailure(task, f"{type(exc).__name__}: {exc}")
+        return RunFailure(task, f"{type(exc).__name__}: {exc}".splitlines()[0])
+    if task.ref_point is not None and not math.isfinite(outcome.hv):
+        return RunFailure(task, f"the hypervolume is {outcome.hv}")
+    return outcome
 
 
 class RunFailure:
-    """A run that raised: the task and the error text (picklable)."""
+    """A run that raised or was lost: the task and the error text (picklable)."""
 
     def __init__(self, task: Task, error: str) -> None:
         self.task, self.error = task, error
 
 
-def _execute(tasks: list[Task], workers: int, scheduler) -> Iterator[Outcome | RunFailure]:
-    """Yield outcomes as runs finish: in-process, a local process pool or a Dask cluster."""
+def _execute(
+    tasks: list[Task], workers: int, scheduler, timeout: float = 10.0, arenas=None
+) -> Iterator[Outcome | RunFailure]:
+    """Yield outcomes as runs finish: in-process, local worker processes or a Dask cluster.
+
+    A local worker that dies loses only its own run (a :class:`RunFailure`). On Dask a lost
+    scheduler or no worker for ``timeout`` seconds raises
+    :class:`~pymoo_abc.cli.cluster.ClusterFailure`.
+    """
     if not tasks:
         return
     if scheduler is not None:
-        yield from _execute_dask(tasks, scheduler)
+        from .cluster import run_dask
+
+        yield from run_dask(tasks, scheduler, _safe_run, RunFailure, timeout, arenas)
     elif workers <= 1 or len(tasks) == 1:
         for t in tasks:
             yield _safe_run(t)
     else:
-        import multiprocessing as mp
-        from concurrent.futures import ProcessPoolExecutor, as_completed
+        from .pool import run_local
 
-        ctx = mp.get_context("forkserver" if "forkserver" in mp.get_all_start_methods() else None)
-        with ProcessPoolExecutor(max_workers=min(workers, len(tasks)), mp_context=ctx) as pool:
-            futures = [pool.submit(_safe_run, t) for t in tasks]
-            try:
-                for fut in as_completed(futures):
-                    yield fut.result()
-            finally:
-                for f in futures:
-                    f.cancel()
+        yield from run_local(tasks, min(workers, len(tasks)), _safe_run, RunFailure)
 
 
 def connect(scheduler, timeout: float = 10.0):
@@ -154,19 +198,35 @@ def connect(scheduler, timeout: float = 10.0):
         raise CliError(
             "--scheduler needs Dask distributed: pip install 'pymoo-abc[dask]'"
         ) from None
+    from .cluster import quiet_dask_logs
+
     try:
-        return Client(scheduler, timeout=f"{timeout}s")
-    except (OSError, TimeoutError, ValueError) as exc:
+        with quiet_dask_logs():
+            return Client(scheduler, timeout=f"{timeout}s")
+    except (OSError, TimeoutError, ValueError, KeyError) as exc:
         msg = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         raise CliError(f"cannot connect to Dask scheduler {scheduler}: {msg}") from None
 
 
-def _execute_dask(tasks: list[Task], client) -> Iterator[Outcome | RunFailure]:
-    from distributed import as_completed
-
-    futures = [client.submit(_safe_run, t, pure=False, key=f"run-{t.key}") for t in tasks]
-    for fut in as_completed(futures):
-        yield fut.result()
+def check_limits(
+    n_runs: int, seeds: int, n_eval: int, workers: int | None, connect_timeout: float
+) -> None:
+    """Refuse numbers outside the command's ceilings (:data:`MAX_N_EVAL` etc.) with a CliError."""
+    if not 1 <= seeds <= MAX_SEEDS:
+        raise CliError(f"--seeds must be between 1 and {MAX_SEEDS}, got {seeds}")
+    if not 1 <= n_eval <= MAX_N_EVAL:
+        raise CliError(f"--n-eval must be between 1 and {MAX_N_EVAL}, got {n_eval}")
+    if workers is not None and not 1 <= workers <= MAX_WORKERS:
+        raise CliError(f"--workers must be between 1 and {MAX_WORKERS}, got {workers}")
+    if not (math.isfinite(connect_timeout) and connect_timeout > 0):
+        raise CliError(
+            f"--connect-timeout must be a positive number of seconds, got {connect_timeout}"
+        )
+    if n_runs > MAX_RUNS:
+        raise CliError(
+            f"{n_runs} runs planned (problems x algorithms x seeds); at most {MAX_RUNS} per "
+            "benchmark: split it into several --out directories"
+        )
 
 
 def bench(
@@ -181,7 +241,7 @@ def bench(
     progress: bool = True,
     checkpoints: int | None = None,
     connect_timeout: float = 10.0,
-    sampling: str = "detour",
+    sampling: str = "prioritized",
 ) -> int:
     """Run (or resume) a benchmark and write its summary.
 
@@ -190,11 +250,12 @@ def bench(
     problems, algorithms : iterable of str
         Names (see :mod:`pymoo_abc.cli.registry`).
     seeds : int
-        Seeds ``1..seeds`` per (problem, algorithm).
+        Seeds ``1..seeds`` per (problem, algorithm), at most :data:`MAX_SEEDS`.
     n_eval : int
-        Evaluation budget of every run.
+        Evaluation budget of every run, at most :data:`MAX_N_EVAL`.
     out : path
-        Output directory (created; an existing one is resumed).
+        Output directory (created; an existing one is resumed). Locked while the benchmark
+        runs: a second ``bench`` on it is refused.
     workers : int, optional
         Local processes (default: all cores); 1 runs in this process.
     scheduler : str or distributed.Client, optional
@@ -206,108 +267,148 @@ def bench(
     checkpoints : int, optional
         HV checkpoints per run for the convergence plot.
     connect_timeout : float
-        Seconds to wait for the Dask scheduler.
-    sampling : {"detour", "reference", "random"}
+        Seconds to wait for the Dask scheduler, and for a worker when none is connected.
+    sampling : {"prioritized", "detour", "reference", "random"}
         Initial population of arena problems, the same for every algorithm
         (:meth:`~pymoo_abc.cli.registry.ProblemSpec.sampling`).
 
     Returns
     -------
     int
-        Exit status: 0, or 1 when a run failed.
+        Exit status: 0; 1 when a run failed or was lost (the summary of the finished runs is
+        written); 130 after Ctrl-C (finished runs kept).
     """
     stream = sys.stdout if stream is None else stream
     problems, algorithms = list(dict.fromkeys(problems)), list(dict.fromkeys(algorithms))
-    if seeds < 1:
-        raise CliError("--seeds must be at least 1")
-    if n_eval < 1:
-        raise CliError("--n-eval must be at least 1")
+    total = len(problems) * len(algorithms) * seeds
+    check_limits(total, seeds, n_eval, workers, connect_timeout)
     pspecs = [get_problem_spec(p, sampling=sampling) for p in problems]
     aspecs = [get_algorithm_spec(a) for a in algorithms]
     client = connect(scheduler, connect_timeout)  # fail before anything is written
     own_client = client is not scheduler
-    try:
-        return _bench(
-            pspecs,
-            aspecs,
-            seeds,
-            n_eval,
-            Path(out),
-            workers,
-            client,
-            stream,
-            progress,
-            checkpoints,
-            algorithms,
-            sampling,
-        )
-    finally:
-        if own_client:
-            client.close()
-
-
-def _bench(
-    pspecs,
-    aspecs,
-    seeds,
-    n_eval,
-    out,
-    workers,
-    scheduler,
-    stream,
-    progress,
-    checkpoints,
-    algorithms,
-    sampling,
-) -> int:
-    from .summary import write_summary
-
+    out = Path(out)
     try:
         for sub in ("", "fronts", "history"):
             (out / sub).mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise CliError(f"cannot create output directory {out}: {exc.strerror}") from None
-    check_budget(out, n_eval, sampling)
-    refs = fix_references([p.source for p in pspecs], out)
-    done = completed(out)
+    from .lock import exclusive
+
+    try:
+        with exclusive(out):
+            return _bench(
+                pspecs, aspecs, seeds, n_eval, out, workers, client, stream, progress,
+                checkpoints, algorithms, sampling, connect_timeout,
+            )  # fmt: skip
+    finally:
+        if own_client:
+            with contextlib.suppress(Exception):
+                from .cluster import quiet_dask_logs
+
+                with quiet_dask_logs():
+                    client.close()
+
+
+def _plan(pspecs, aspecs, seeds, n_eval, refs, done, sampling, checkpoints) -> list[Task]:
     tasks = []
     for ps in pspecs:
+        # an absolute path: workers may run in another directory
+        source = os.path.abspath(ps.source) if is_arena_file(ps.source) else ps.source
         for a in aspecs:
             for seed in range(1, seeds + 1):
                 if (ps.name, a.name, seed) in done:
                     continue
-                task = Task(ps.source, a.name, seed, n_eval, refs[ps.name]["ref_point"])
+                task = Task(source, a.name, seed, n_eval, refs[ps.name]["ref_point"])
                 task.name, task.sampling = ps.name, sampling
                 if checkpoints is not None:
                     task.checkpoints = checkpoints
                 tasks.append(task)
+    return tasks
+
+
+def _bench(
+    pspecs, aspecs, seeds, n_eval, out, workers, scheduler, stream, progress, checkpoints,
+    algorithms, sampling, timeout,
+) -> int:  # fmt: skip
+    from .cluster import ClusterFailure, quiet_dask_logs, ship_arena
+    from .summary import write_summary
+
     total = len(pspecs) * len(aspecs) * seeds
-    workers = (os.cpu_count() or 1) if workers is None else workers
-    if scheduler is not None:
-        addr = getattr(getattr(scheduler, "scheduler", None), "address", scheduler)
-        where = f"Dask scheduler {addr}"
-    else:
-        where = f"{workers} local worker(s)"
-    print(
-        f"bench: {total} runs ({total - len(tasks)} already done in {out}), {where}",
-        file=sys.stderr,
-    )
-    bar = Progress(total, enabled=progress)
-    bar.done = total - len(tasks)
-    failed = 0
+    finished = 0
     try:
-        for outcome in _execute(tasks, workers, scheduler):
-            t = outcome.task
-            if isinstance(outcome, RunFailure):
-                failed += 1
-                bar.update(f"{t.key} FAILED")
-                print(f"bench: run {t.key} failed: {outcome.error}", file=sys.stderr)
-                continue
-            save_outcome(out, outcome)
-            bar.update(f"{t.key}: {outcome.seconds:.1f} s")
+        remove_stale_tmp(out)
+        check_budget(out, n_eval, sampling)
+        done = completed(out)
+        keys = {(p.name, a.name, s) for p in pspecs for a in aspecs for s in range(1, seeds + 1)}
+        finished = len(keys & done)
+        workers = (os.cpu_count() or 1) if workers is None else workers
+        if scheduler is not None:
+            addr = getattr(getattr(scheduler, "scheduler", None), "address", scheduler)
+            where = f"on Dask scheduler {addr}"
+        else:
+            where = f"on {min(workers, max(total - finished, 1))} local worker(s)"
+        print(
+            f"bench: {total} runs ({len(pspecs)} problem(s) x {len(aspecs)} algorithm(s) x "
+            f"{seeds} seed(s), {n_eval} evaluations each): {finished} already done in {out}, "
+            f"{total - finished} to run {where}",
+            file=sys.stderr,
+            flush=True,
+        )
+        refs = fix_references([p.source for p in pspecs], out)
+        tasks = _plan(pspecs, aspecs, seeds, n_eval, refs, done, sampling, checkpoints)
+        arenas = None
+        if scheduler is not None:
+            arenas = {t.problem: ship_arena(t.problem) for t in tasks if is_arena_file(t.problem)}
+        bar = Progress(total, enabled=progress)
+        bar.done = finished
+        lost: list[str] = []
+        quiet = quiet_dask_logs() if scheduler is not None else contextlib.nullcontext()
+        with quiet, contextlib.closing(_execute(tasks, workers, scheduler, timeout, arenas)) as it:
+            try:
+                for outcome in it:
+                    t = outcome.task
+                    if isinstance(outcome, RunFailure):
+                        lost.append(t.key)
+                        bar.update(f"{t.key} FAILED")
+                        print(f"bench: run {t.key} failed: {outcome.error}", file=sys.stderr)
+                        continue
+                    save_outcome(out, outcome)
+                    finished += 1
+                    bar.update(f"{t.key}: {outcome.seconds:.1f} s")
+            except ClusterFailure as exc:
+                print(f"bench: {exc}; finished runs are kept", file=sys.stderr)
+                lost.append("cluster")
+        text = write_summary(out, problems=[p.name for p in pspecs], algorithms=algorithms)
+        print(text, file=stream)
+        if lost:
+            missing = total - finished
+            print(
+                f"bench: {missing} of {total} runs not done ({finished} finished and kept in "
+                f"{out}); rerun the same command to run the missing ones",
+                file=sys.stderr,
+            )
+            return 1
+        return 0
     except KeyboardInterrupt:
-        print("\nbench: interrupted; rerun the same command to resume", file=sys.stderr)
-        return 130
-    text = write_summary(out, problems=[p.name for p in pspecs], algorithms=algorithms)
-    print(text, file=stream)
-    return 1 if failed else 0
+        with _sigint_ignored():  # a second Ctrl-C must not cut the message short
+            nl = "\n" if progress and getattr(sys.stderr, "isatty", lambda: False)() else ""
+            print(
+                f"{nl}bench: interrupted; {finished} of {total} runs finished and kept in {out}; "
+                "rerun the same command to resume",
+                file=sys.stderr,
+            )
+        return EXIT_INTERRUPTED
+
+
+@contextlib.contextmanager
+def _sigint_ignored():
+    """Ignore SIGINT for the block (only possible in the main thread; else a no-op)."""
+    try:
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    except ValueError:  # not the main thread
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)

@@ -7,7 +7,9 @@ from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 
 
 def feasible_front(F: np.ndarray, CV: np.ndarray | None) -> np.ndarray:
-    """Indices of the feasible, non-dominated, duplicate-free rows of ``F``.
+    """Indices of the feasible, finite, non-dominated, duplicate-free rows of ``F``.
+
+    A row with a NaN or infinite objective, or a NaN constraint violation, is never kept.
 
     Parameters
     ----------
@@ -24,8 +26,8 @@ def feasible_front(F: np.ndarray, CV: np.ndarray | None) -> np.ndarray:
     F = np.atleast_2d(np.asarray(F, dtype=float))
     idx = np.arange(len(F))
     if CV is not None:
-        idx = idx[np.asarray(CV, dtype=float).reshape(len(F)) <= 0.0]
-    idx = idx[np.all(np.isfinite(F[idx]), axis=1)]
+        idx = idx[np.asarray(CV, dtype=float).reshape(len(F)) <= 0.0]  # NaN CV: infeasible
+    idx = idx[np.all(np.isfinite(F[idx]), axis=1)]  # NaN or inf objectives never count
     if len(idx) == 0:
         return idx
     _, first = np.unique(F[idx], axis=0, return_index=True)
@@ -73,13 +75,19 @@ def front_of(algorithm_or_result, problem, penalised: bool) -> tuple[np.ndarray,
 
 
 def hypervolume(F: np.ndarray, ref_point: np.ndarray) -> float:
-    """pymoo's hypervolume of ``F`` (raw objective values) against ``ref_point``; 0 if empty."""
+    """pymoo's hypervolume of ``F`` (raw objective values) against ``ref_point``; 0 if empty.
+
+    Only the finite rows strictly inside the reference box count.
+    """
     from pymoo.indicators.hv import HV
 
     F = np.atleast_2d(np.asarray(F, dtype=float))
+    ref_point = np.asarray(ref_point, dtype=float)
+    if not np.all(np.isfinite(ref_point)):
+        raise ValueError(f"hypervolume: reference point {ref_point.tolist()} is not finite")
     if F.size == 0:
         return 0.0
-    inside = np.all(F < ref_point, axis=1)
+    inside = np.all(np.isfinite(F), axis=1) & np.all(F < ref_point, axis=1)
     if not inside.any():
         return 0.0
     return float(HV(ref_point=np.asarray(ref_point, dtype=float))(F[inside]))
@@ -90,6 +98,7 @@ def igd_plus(F: np.ndarray, pareto_front: np.ndarray | None) -> float:
     from pymoo.indicators.igd_plus import IGDPlus
 
     F = np.atleast_2d(np.asarray(F, dtype=float))
+    F = F[np.all(np.isfinite(F), axis=1)] if F.size else F
     if pareto_front is None or F.size == 0:
         return float("nan")
     return float(IGDPlus(pareto_front)(F))

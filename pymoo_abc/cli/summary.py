@@ -35,14 +35,17 @@ HV_TIE_RTOL = 1e-9
 
 
 def rank_sum(x: np.ndarray, y: np.ndarray) -> float:
-    """Two-sided Wilcoxon rank-sum (Mann-Whitney U) p-value; NaN for fewer than 2 runs each.
+    """Two-sided Wilcoxon rank-sum (Mann-Whitney U) p-value.
+
+    NaN for fewer than 2 runs on a side or a non-finite value (shown as ``n/a``).
 
     Values are first rounded to ``HV_TIE_RTOL`` of the largest magnitude, so runs that reach the
     same front up to float rounding (e.g. every run at the exact shortest paths) are ties.
     """
     from scipy.stats import mannwhitneyu
 
-    if len(x) < 2 or len(y) < 2:
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))) or len(x) < 2 or len(y) < 2:
         return float("nan")
     scale = float(np.max(np.abs(np.concatenate([x, y])))) or 1.0
     digits = int(round(-math.log10(HV_TIE_RTOL)))
@@ -52,12 +55,28 @@ def rank_sum(x: np.ndarray, y: np.ndarray) -> float:
     return float(mannwhitneyu(x, y, alternative="two-sided").pvalue)
 
 
+#: What the tables show for an undefined value (no analytic front, fewer than two runs, ...).
+NA = "n/a"
+
+
 def _fmt(v: float, digits: int = 4) -> str:
-    if v is None or (isinstance(v, float) and math.isnan(v)):
-        return "-"
+    if v is None or not math.isfinite(v):
+        return NA
     if v != 0 and (abs(v) >= 1e5 or abs(v) < 1e-3):
         return f"{v:.{digits}e}"
     return f"{v:.{digits}f}"
+
+
+def _g(v: float, spec: str) -> str:
+    """``format(v, spec)``, or :data:`NA` for NaN and inf."""
+    return format(v, spec) if math.isfinite(v) else NA
+
+
+def _median(values: np.ndarray) -> float:
+    """Median of the finite values; NaN when there is none."""
+    values = np.asarray(values, dtype=float)
+    values = values[np.isfinite(values)]
+    return float(np.median(values)) if len(values) else float("nan")
 
 
 def collect(out: Path) -> dict:
@@ -96,26 +115,77 @@ def table(data: dict, problems: list[str], algorithms: list[str]) -> str:
         for a in order:
             d = algos[a]
             hv = d["hv"]
-            q25, med, q75 = np.percentile(hv, [25, 50, 75])
+            q25, med, q75 = np.percentile(hv, [25, 50, 75]) if len(hv) else [np.nan] * 3
             if a == base:
                 test = "baseline"
             else:
                 pval = rank_sum(hv, algos[base]["hv"])
-                if math.isnan(pval):
-                    test = "n/a"
+                if not (math.isfinite(pval) and math.isfinite(med)):
+                    test = NA
                 else:
                     sign = "="
                     if pval < ALPHA:
                         sign = "+" if med > np.median(algos[base]["hv"]) else "-"
                     test = f"{sign} ({pval:.3g})"
-            igd = d["igd_plus"]
-            igd_med = float(np.nanmedian(igd)) if np.isfinite(igd).any() else float("nan")
             lines.append(
-                f"| {a} | {len(hv)} | {med:.6g} | {q75 - q25:.3g} | {test} | {_fmt(igd_med)} "
-                f"| {np.median(d['n_eval']):.0f} | {np.median(d['seconds']):.2f} |"
+                f"| {a} | {len(hv)} | {_g(med, '.6g')} | {_g(q75 - q25, '.3g')} | {test} "
+                f"| {_fmt(_median(d['igd_plus']))} | {_g(_median(d['n_eval']), '.0f')} "
+                f"| {_g(_median(d['seconds']), '.2f')} |"
             )
         lines.append("")
     return "\n".join(lines)
+
+
+def box_counts(out: Path, problem: str, algos: dict, ref_point) -> tuple[int, int, int, int]:
+    """``(runs, runs with no front point inside the reference box, points, points outside)``.
+
+    Read from ``DIR/fronts``; a point counts as inside when it is strictly below the reference
+    point in every objective (only those add to the hypervolume).
+    """
+    from .store import read_front
+
+    ref = np.asarray(ref_point, dtype=float)
+    runs = empty = points = outside = 0
+    for a, d in algos.items():
+        for seed in d["seed"]:
+            path = out / "fronts" / f"{problem}__{a}__{int(seed)}.csv"
+            try:
+                _, F = read_front(path)
+            except (OSError, UnicodeDecodeError, ValueError, IndexError, csv.Error):
+                continue
+            if F.shape[1] != len(ref):
+                continue
+            inside = np.all(np.isfinite(F), axis=1) & np.all(F < ref, axis=1)
+            runs += 1
+            empty += int(not inside.any())
+            points += len(F)
+            outside += int((~inside).sum())
+    return runs, empty, points, outside
+
+
+def box_warnings(out: Path, data: dict, refs: dict, problems: list[str]) -> list[str]:
+    """Markdown lines warning of runs and front points outside each problem's reference box."""
+    lines = []
+    for p in problems:
+        if p not in refs or p not in data:
+            continue
+        runs, empty, points, outside = box_counts(out, p, data[p], refs[p]["ref_point"])
+        if empty == runs and runs > 0:
+            lines.append(
+                f"- **warning** {p}: none of the {runs} runs has a front point inside the "
+                "reference box, so every HV is 0 and the table says nothing about this problem"
+            )
+        elif empty:
+            lines.append(
+                f"- **warning** {p}: {empty} of {runs} runs have no front point inside the "
+                f"reference box (HV 0); {outside} of {points} front points lie outside it"
+            )
+        elif outside:
+            lines.append(
+                f"- note {p}: {outside} of {points} front points lie outside the reference box "
+                "and do not count towards HV"
+            )
+    return lines
 
 
 def convergence(out: Path, problems: list[str], algorithms: list[str]) -> dict:
@@ -126,8 +196,12 @@ def convergence(out: Path, problems: list[str], algorithms: list[str]) -> dict:
         path = out / "history" / f"{p}__{a}__{s}.csv"
         if not path.exists():
             continue
-        with open(path, encoding="utf-8", newline="") as fh:
-            rows = [(int(r["checkpoint"]), float(r["hv"])) for r in csv.DictReader(fh)]
+        try:
+            with open(path, encoding="utf-8", newline="") as fh:
+                rows = [(int(r["checkpoint"]), float(r["hv"])) for r in csv.DictReader(fh)]
+        except (OSError, UnicodeDecodeError, ValueError, KeyError, TypeError, csv.Error):
+            continue  # an unreadable history only leaves the run out of the plot
+        rows = [(c, h) for c, h in rows if math.isfinite(h)]
         curves.setdefault(p, {}).setdefault(a, []).append(dict(rows))
     result: dict = {}
     for p, algos in curves.items():
@@ -171,6 +245,19 @@ def plot_convergence(curves: dict, problems: list[str], algorithms: list[str], p
     return True
 
 
+def _json(path: Path) -> dict:
+    """A JSON object from ``path``; ``{}`` when absent; a CliError when unreadable."""
+    from .errors import CliError
+
+    if not path.exists():
+        return {}
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise CliError(f"{path} is not valid JSON: {exc}".splitlines()[0]) from None
+    return data if isinstance(data, dict) else {}
+
+
 def write_summary(
     out, problems: list[str] | None = None, algorithms: list[str] | None = None
 ) -> str:
@@ -187,12 +274,10 @@ def write_summary(
     data = collect(out)
     problems = problems or list(data)
     algorithms = algorithms or sorted({a for d in data.values() for a in d})
-    refs = {}
-    if (out / "reference.json").exists():
-        refs = json.loads((out / "reference.json").read_text())
+    refs = _json(out / "reference.json")
     budget = ""
-    if (out / "bench.json").exists():
-        cfg = json.loads((out / "bench.json").read_text())
+    cfg = _json(out / "bench.json")
+    if "n_eval" in cfg:
         budget = f", budget {cfg['n_eval']} evaluations"
         if "sampling" in cfg:
             budget += f", initial population on arenas: {cfg['sampling']}"
@@ -217,6 +302,9 @@ def write_summary(
                 f"- {p}: reference point {[round(v, 6) for v in refs[p]['ref_point']]}"
                 f" ({refs[p]['rule']})"
             )
+    warnings = box_warnings(out, data, refs, problems)
+    if warnings:
+        head += ["", *warnings]
     head += ["", ""]
     text = "\n".join(head) + table(data, problems, algorithms)
     curves = convergence(out, problems, algorithms)

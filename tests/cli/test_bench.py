@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -212,6 +213,239 @@ def test_bench_refuses_a_different_sampling_in_the_same_dir(run_cli, tmp_path):
     out = tmp_path / "b"
     args = ["-p", "case3", "-a", "nsga2", "--seeds", "1", "--n-eval", "100", "--out", out]
     assert run_cli("bench", *args, "--workers", "1")[0] == 0
-    assert json.loads((out / "bench.json").read_text()) == {"n_eval": 100, "sampling": "detour"}
+    assert json.loads((out / "bench.json").read_text()) == {
+        "n_eval": 100,
+        "sampling": "prioritized",
+    }
     status, _, err = run_cli("bench", *args, "--workers", "1", "--sampling", "random")
-    assert status == 2 and "--sampling detour" in err
+    assert status == 2 and "--sampling prioritized" in err
+
+
+# --- issue 9: nothing wrong gets through ---------------------------------------------------
+
+
+def _one_line(err: str) -> str:
+    lines = [ln for ln in err.strip().splitlines() if ln.strip()]
+    assert "Traceback" not in err and len(lines) == 1, err
+    return lines[0]
+
+
+def test_a_second_writer_is_refused(run_cli, tmp_path):
+    from pymoo_abc.cli.lock import exclusive
+
+    out = tmp_path / "b"
+    out.mkdir()
+    with exclusive(out):
+        status, _, err = run_cli("bench", *ARGS, "--out", out, "--workers", "1")
+    assert status == 2
+    line = _one_line(err)
+    assert f"{out} is in use by another bench (pid {__import__('os').getpid()})" in line
+    assert not (out / "runs.csv").exists()
+    assert run_cli("bench", *ARGS, "--out", out, "--workers", "1")[0] == 0  # lock released
+
+
+def test_reference_json_is_merged_not_replaced(run_cli, tmp_path):
+    out = tmp_path / "b"
+    out.mkdir()
+    other = {"zdt2": {"ref_point": [1.1, 1.1], "rule": "x", "objectives": None, "n_var": 30}}
+    (out / "reference.json").write_text(json.dumps(other))
+    assert run_cli("bench", *ARGS, "--out", out, "--workers", "1")[0] == 0
+    refs = json.loads((out / "reference.json").read_text())
+    assert refs["zdt2"] == other["zdt2"] and refs["zdt1"]["ref_point"] == [1.1, 1.1]
+    assert not list(out.glob(".*.tmp"))
+
+
+@pytest.mark.parametrize(
+    "damage, words",
+    [
+        (lambda t: b"problem,algo,seed\n" + t.split(b"\n", 1)[1], "line 1: bad header"),
+        (lambda t: t + b"zdt1,nsga2,7,300,\xff\xfe,0.1,0.2\n", "line 6: not UTF-8"),
+        (lambda t: t + b"zdt1,nsga2,7,300\n", "line 6: expected 7 fields"),
+    ],
+)
+def test_a_damaged_runs_csv_is_refused_with_its_line(run_cli, tmp_path, damage, words, counting):
+    out = tmp_path / "b"
+    assert run_cli("bench", *ARGS, "--out", out, "--workers", "1")[0] == 0
+    path = out / "runs.csv"
+    path.write_bytes(damage(path.read_bytes()))
+    before = path.read_bytes()
+    counting.clear()
+    status, _, err = run_cli("bench", *ARGS, "--out", out, "--workers", "1")
+    assert status == 2 and counting == []
+    line = _one_line(err)
+    assert str(path) in line and words in line
+    assert path.read_bytes() == before  # refused, not "repaired"
+    status, _, err = run_cli("summary", out)
+    assert status == 2 and words in _one_line(err)
+
+
+def test_a_torn_last_line_is_cut_not_continued(run_cli, tmp_path, counting):
+    out = tmp_path / "b"
+    assert run_cli("bench", *ARGS, "--out", out, "--workers", "1")[0] == 0
+    path = out / "runs.csv"
+    text = path.read_text()
+    last = text.splitlines()[-1]
+    path.write_text(text[: -len(last) - 1] + last[:12])  # the last row torn mid-write
+    counting.clear()
+    assert run_cli("bench", *ARGS, "--out", out, "--workers", "1")[0] == 0
+    key = "__".join(last.split(",")[:3])
+    assert counting == [key]  # the torn run, and only it, ran again
+    new = path.read_text()
+    assert new.endswith("\n") and len(new.splitlines()) == 5
+
+    # the same rows (the rerun gives the same HV); only the seconds column may differ
+    def no_seconds(t):
+        return sorted(ln.rsplit(",", 1)[0] for ln in t.splitlines())
+
+    assert no_seconds(new) == no_seconds(text)
+
+
+def test_ctrl_c_with_worker_processes_keeps_finished_rows(run_cli, tmp_path, monkeypatch):
+    import multiprocessing as mp
+
+    out = tmp_path / "b"
+    real = bench_mod.save_outcome
+    saved = []
+
+    def interrupting(out_dir, outcome):
+        if len(saved) == 1:
+            raise KeyboardInterrupt
+        saved.append(outcome.task.key)
+        real(out_dir, outcome)
+
+    monkeypatch.setattr(bench_mod, "save_outcome", interrupting)
+    status, _, err = run_cli("bench", *ARGS, "--out", out, "--workers", "2", "--no-progress")
+    assert status == bench_mod.EXIT_INTERRUPTED == 130
+    line = _one_line(err.split("\n", 1)[1])  # after the plan line: one message
+    assert "interrupted; 1 of 4 runs finished and kept" in line and "resume" in line
+    assert len(_rows(out)) == 1
+    assert not mp.active_children()  # the workers were stopped
+    assert not list(out.rglob("*.tmp"))
+
+
+def test_summary_warns_when_runs_lie_outside_the_reference_box(run_cli, tmp_path, monkeypatch):
+    arena = tmp_path / "straight.toml"
+    arena.write_text(STRAIGHT)
+    monkeypatch.chdir(tmp_path)
+    out = tmp_path / "b"
+    args = ["-p", "straight.toml", "-a", "nsga2", "--seeds", "2", "--n-eval", "100"]
+    status, stdout, err = run_cli(
+        "bench", *args, "--out", out, "--workers", "1", "--sampling", "random"
+    )
+    assert status == 0, err
+    assert {r["hv"] for r in _rows(out)} == {"0.0"}  # random paths: far outside the box
+    assert "**warning** straight: none of the 2 runs has a front point inside" in stdout
+    assert "nan" not in (out / "summary.md").read_text()
+
+
+#: Two robots on parallel straight diagonal lines: smoothness of the exact paths is ~1e-15.
+STRAIGHT = """name = "straight"
+bounds = [0, 0, 14, 14]
+robot_radius = 0.1
+clearance = 0.0
+[[robots]]
+start = [1, 1]
+target = [10.3, 7.7]
+[[robots]]
+start = [2.5, 1]
+target = [11.8, 7.7]
+[metadata]
+objectives = ["length", "smoothness"]
+"""
+
+
+def _gate(monkeypatch):
+    """Let the first run through; block the others until released (in-process Dask workers)."""
+    import threading
+
+    release, lock, started = threading.Event(), threading.Lock(), []
+    real = bench_mod.run_task
+
+    def gated(task):
+        with lock:
+            started.append(task.key)
+            first = len(started) == 1
+        if not first:
+            release.wait(60)
+        return real(task)
+
+    monkeypatch.setattr(bench_mod, "run_task", gated)
+    return release
+
+
+def _after_first_row(out, action):
+    import threading
+    import time
+
+    def watch():
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < 60:
+            if (out / "runs.csv").exists() and len(RunsFile(out / "runs.csv").rows()) >= 1:
+                action()
+                return
+            time.sleep(0.05)
+
+    thread = threading.Thread(target=watch, daemon=True)
+    thread.start()
+    return thread
+
+
+@pytest.mark.parametrize("failure", ["workers", "scheduler"])
+def test_dask_cluster_failures_end_with_a_message(tmp_path, monkeypatch, capsys, failure):
+    distributed = pytest.importorskip("distributed")
+    out = tmp_path / "d"
+    release = _gate(monkeypatch)
+    cluster = distributed.LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None
+    )
+    client = distributed.Client(cluster)
+    try:
+        if failure == "workers":
+            kill = lambda: cluster.scale(0)  # noqa: E731
+        else:
+            kill = lambda: cluster.sync(cluster.scheduler.close)  # noqa: E731
+        thread = _after_first_row(out, kill)
+        status = bench_mod.bench(
+            ["zdt1"], ["nsga2"], 3, 200, out, scheduler=client, progress=False,
+            connect_timeout=1.0,
+        )  # fmt: skip
+        thread.join(5)
+    finally:
+        release.set()
+        client.close()
+        cluster.close()
+    err = capsys.readouterr().err
+    assert status == 1 and "Traceback" not in err
+    if failure == "workers":
+        assert "no Dask worker connected to" in err and "for 1 s" in err
+    else:
+        assert "lost the Dask scheduler" in err
+    assert "2 of 3 runs not done (1 finished and kept" in err
+    assert len(_rows(out)) == 1 and (out / "summary.md").exists()
+
+
+def test_arena_files_are_shipped_to_dask_workers(tmp_path, monkeypatch):
+    from pymoo_abc.cli.cluster import materialise, run_shipped, ship_arena
+    from pymoo_abc.cli.run import Task
+
+    arena = tmp_path / "straight.toml"
+    arena.write_text(STRAIGHT)
+    shipped = ship_arena(str(arena))
+    path = materialise(shipped)
+    assert path != str(arena) and Path(path).name == "straight.toml"
+    assert Path(path).read_text() == STRAIGHT
+    arena.unlink()  # the worker does not need the submitting machine's file
+    task = Task(str(arena), "nsga2", 1, 100, [40.0, 1.0], sampling="random", name="straight")
+    outcome = run_shipped(bench_mod._safe_run, task, shipped)
+    assert not isinstance(outcome, bench_mod.RunFailure), outcome.error
+    assert outcome.task.label == "straight" and outcome.n_eval >= 100
+    # relative arena paths become absolute before runs leave this process
+    monkeypatch.chdir(tmp_path)
+    arena.write_text(STRAIGHT)
+    from pymoo_abc.cli.registry import get_algorithm_spec, get_problem_spec
+
+    tasks = bench_mod._plan(
+        [get_problem_spec("straight.toml")], [get_algorithm_spec("nsga2")], 1, 100,
+        {"straight": {"ref_point": [1, 1]}}, set(), "random", None,
+    )  # fmt: skip
+    assert tasks[0].problem == str(arena) and tasks[0].key == "straight__nsga2__1"

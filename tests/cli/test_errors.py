@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import argparse
+
 import pytest
 
 
@@ -129,3 +131,57 @@ def test_unknown_objective_names_it(run_cli):
     assert status == 2
     line = _one_clean_line(err)
     assert "speed" in line and "smoothness" in line
+
+
+BENCH = ["bench", "-p", "zdt1", "-a", "nsga2", "--seeds", "1", "--n-eval", "10"]
+
+
+@pytest.mark.parametrize(
+    "argv, words",
+    [
+        (["solve", "case1", "--seed", "-1"], "argument --seed: must be at least 0, got -1"),
+        (["solve", "case1", "--n-eval", "1e30"], "--n-eval: must be at most 100000000"),
+        ([*BENCH[:5], "--seeds", "-3", *BENCH[7:]], "--seeds: must be at least 1, got -3"),
+        ([*BENCH[:5], "--seeds", "100000000", *BENCH[7:]], "--seeds: must be at most 10000"),
+        ([*BENCH[:7], "--n-eval", "1e30"], "--n-eval: must be at most 100000000, got 1e30"),
+        ([*BENCH, "--connect-timeout", "nan"], "--connect-timeout: must be a positive number"),
+        ([*BENCH, "--connect-timeout", "-5"], "must be a positive number of seconds, got -5"),
+        ([*BENCH, "--connect-timeout", "inf"], "must be a positive number of seconds, got inf"),
+        ([*BENCH, "--workers", "100000"], "--workers: must be at most 256"),
+    ],
+)
+def test_out_of_range_numbers_are_one_line_errors(run_cli, tmp_path, argv, words):
+    status, _, err = run_cli(*argv, *(["--out", tmp_path / "x"] if argv[0] == "bench" else []))
+    assert status == 2
+    assert words in _one_clean_line(err)
+    assert not (tmp_path / "x").exists()
+
+
+def test_too_many_runs_are_refused_at_once(run_cli, tmp_path):
+    problems = [
+        "zdt1",
+        "zdt2",
+        "zdt3",
+        "zdt4",
+        "zdt6",
+        "dtlz1",
+        "dtlz2",
+        "dtlz3",
+        "dtlz4",
+        "bnh",
+        "srn",
+    ]
+    argv = ["bench", "-p", *problems, "-a", "nsga2", "--seeds", "10000", "--n-eval", "10"]
+    status, _, err = run_cli(*argv, "--out", tmp_path / "x")
+    assert status == 2
+    assert "110000 runs planned" in _one_clean_line(err) and "at most 100000" in err
+
+
+def test_numbers_in_exponent_notation_are_integers(run_cli):
+    from pymoo_abc.cli import _int_between
+
+    parse = _int_between(1, 100)
+    assert parse("1e2") == 100 and parse("7") == 7
+    for bad in ("1.5", "nan", "1e3", "0", "x"):
+        with pytest.raises(argparse.ArgumentTypeError):
+            parse(bad)

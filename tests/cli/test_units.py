@@ -148,3 +148,165 @@ def test_rank_sum_and_summary_signs():
     assert "baseline" in lines["amoabc"]
     assert "| - (" in lines["nsga2"] and "| + (" in lines["moead"]
     assert f"{np.median(hi):.6g}" in lines["amoabc"]
+
+
+# --- issue 9 -------------------------------------------------------------------------------
+
+
+def test_arena_reference_has_a_tolerance_and_a_floor():
+    from pymoo_abc.cli.reference import ZERO_ATOL, arena_reference
+
+    # the exact paths are straight up to rounding: smoothness 3.8e-15, not 0
+    ref = arena_reference([20.37, 3.8e-15], ["length", "smoothness"])
+    assert ref[0] == pytest.approx(1.5 * 20.37)
+    assert ref[1] == pytest.approx(np.pi / 4)  # the floor, not 1.5 * 3.8e-15
+    assert arena_reference([20.0, 0.5 * ZERO_ATOL], ["length", "separation"])[1] == 1.0
+    # the plain rule where the floor does not bind (every catalogue arena)
+    np.testing.assert_allclose(arena_reference([10.0, 1.8], ["length", "smoothness"]), [15, 2.7])
+    assert arena_reference([10.0, 0.02], ["length", "separation"])[1] == pytest.approx(0.03)
+    with pytest.raises(CliError, match="non-finite"):
+        arena_reference([np.nan, 1.0], ["length", "smoothness"])
+
+
+def test_reference_point_of_parallel_straight_robots(tmp_path):
+    path = tmp_path / "straight.toml"
+    path.write_text(STRAIGHT_ARENA)
+    spec = get_problem_spec(str(path))
+    problem = spec.build()
+    paths = reference_paths(problem)
+    F = problem.evaluate(problem.encode(paths[None]), return_values_of=["F"])[0]
+    assert 0 < F[1] < 1e-12  # float noise of straight paths: the case the exact test missed
+    point, rule = spec.reference_point()
+    assert point[1] == pytest.approx(np.pi / 4) and "floor" in rule
+    assert point[0] == pytest.approx(1.5 * F[0])
+
+
+def test_runs_file_is_strict_but_drops_a_torn_tail(tmp_path):
+    from pymoo_abc.cli.store import RUN_COLUMNS, RunsFileError
+
+    runs = RunsFile(tmp_path / "runs.csv")
+    row = {"problem": "p", "algorithm": "a", "seed": 1, "n_eval": 10, "hv": 0.5,
+           "igd_plus": float("nan"), "seconds": 1.0}  # fmt: skip
+    runs.append(row)
+    with open(runs.path, "a") as fh:
+        fh.write("p,a,2,10,0.")  # torn
+    rows, torn = runs.load()
+    assert torn and [r["seed"] for r in rows] == ["1"]
+    runs.append({**row, "seed": 3})  # cuts the torn tail first: never glued on
+    assert runs.path.read_text().splitlines()[1:] == [
+        "p,a,1,10,0.5,nan,1.0",
+        "p,a,3,10,0.5,nan,1.0",
+    ]
+    assert runs.load() == (runs.rows(), False)
+    good = runs.path.read_bytes()
+    for data, where in [
+        (b"problem,algo\n" + good.split(b"\n", 1)[1], "line 1: bad header"),
+        (good + b"p,a,4,10,\xff,nan,1.0\n", "line 4: not UTF-8"),
+        (good + b"p,a,x,10,0.5,nan,1.0\n", "line 4: not a valid row"),
+        (good + b"p,a,4\n", "line 4: expected 7 fields"),
+        (b"\xff\xfe", "line 1: not UTF-8"),
+    ]:
+        runs.path.write_bytes(data)
+        with pytest.raises(RunsFileError, match=where):
+            runs.load()
+    runs.path.write_bytes(b"problem,algor")  # a torn header is only torn
+    assert runs.load() == ([], True)
+    runs.append(row)
+    assert runs.path.read_text() == ",".join(RUN_COLUMNS) + "\np,a,1,10,0.5,nan,1.0\n"
+
+
+def test_atomic_write_leaves_no_tmp_file_when_interrupted(tmp_path, monkeypatch):
+    import os
+
+    from pymoo_abc.cli import store
+
+    def interrupted(src, dst):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(os, "replace", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        store.atomic_write_text(tmp_path / "f.txt", "x")
+    assert list(tmp_path.iterdir()) == []
+    monkeypatch.undo()
+    (tmp_path / ".old.csv.123.tmp").write_text("x")
+    (tmp_path / "fronts").mkdir()
+    (tmp_path / "fronts" / ".a.csv.9.tmp").write_text("x")
+    assert store.remove_stale_tmp(tmp_path) == 2 and not list(tmp_path.rglob("*.tmp"))
+
+
+def test_non_finite_values_never_reach_a_front_or_an_indicator(tmp_path):
+    nan, inf = np.nan, np.inf
+    F = np.array([[nan, 0.0], [0.2, 0.2], [inf, -1.0], [0.1, 0.9], [-inf, 5.0], [0.5, 0.5]])
+    CV = np.array([0.0, 0.0, 0.0, 0.0, 0.0, nan])  # a NaN violation is infeasible
+    idx = feasible_front(F, CV)
+    assert sorted(map(tuple, F[idx])) == [(0.1, 0.9), (0.2, 0.2)]
+    ref = np.array([1.0, 1.0])
+    assert hypervolume(F, ref) == pytest.approx(hypervolume(F[[1, 3]], ref))
+    assert igd_plus(F, np.array([[0.0, 0.0]])) == pytest.approx(
+        igd_plus(F[[1, 3, 5]], np.zeros((1, 2)))
+    )
+    with pytest.raises(ValueError, match="not finite"):
+        hypervolume(F[[1]], np.array([nan, 1.0]))
+    write_front(tmp_path / "f.csv", ["a", "b"], F)
+    _, G = read_front(tmp_path / "f.csv")
+    assert np.array_equal(G, F[[1, 3, 5]])
+
+
+def test_summary_says_n_a_never_nan():
+    nan = np.full(3, np.nan)
+    data = {"p": {
+        "amoabc": {"hv": np.array([1.0, nan[0], 2.0]), "igd_plus": nan, "seconds": nan,
+                   "n_eval": np.ones(3)},
+        "nsga2": {"hv": np.ones(3), "igd_plus": nan, "seconds": np.ones(3), "n_eval": nan},
+        "moead": {"hv": np.array([0.5]), "igd_plus": nan, "seconds": nan, "n_eval": nan},
+    }}  # fmt: skip
+    text = table(data, ["p"], ["amoabc", "nsga2", "moead"])
+    assert "nan" not in text.lower().replace("n/a", "")
+    lines = {ln.split("|")[1].strip(): ln for ln in text.splitlines() if ln.startswith("| ")}
+    assert lines["amoabc"].count("n/a") == 4  # median and IQR HV, IGD+, seconds
+    assert "| n/a |" in lines["nsga2"] and "| n/a |" in lines["moead"]
+    assert np.isnan(rank_sum(np.array([1.0, nan[0]]), np.ones(3)))
+
+
+def test_lock_refuses_a_second_holder(tmp_path):
+    import os
+
+    from pymoo_abc.cli.lock import DirectoryBusy, exclusive
+
+    with exclusive(tmp_path):
+        with pytest.raises(DirectoryBusy, match=rf"in use by another bench \(pid {os.getpid()}\)"):
+            with exclusive(tmp_path):
+                pass
+    with exclusive(tmp_path):  # released
+        pass
+
+
+def test_pool_reports_the_run_whose_worker_died():
+    from pymoo_abc.cli.pool import run_local
+
+    tasks = [
+        "6 * 7",
+        "__import__('os')._exit(3)",
+        "__import__('os').kill(__import__('os').getpid(), 9)",
+    ]
+    got = list(run_local(tasks, 2, eval, lambda task, text: (task, text)))
+    assert 42 in got and len(got) == 3
+    lost = dict(g for g in got if isinstance(g, tuple))
+    assert "exited with status 3" in lost[tasks[1]]
+    assert "killed by SIGKILL" in lost[tasks[2]]
+
+
+#: Two robots on parallel straight diagonal lines (no obstacle): the exact paths are straight.
+STRAIGHT_ARENA = """name = "straight"
+bounds = [0, 0, 14, 14]
+robot_radius = 0.1
+clearance = 0.0
+[[robots]]
+start = [1, 1]
+target = [10.3, 7.7]
+[[robots]]
+start = [2.5, 1]
+target = [11.8, 7.7]
+[metadata]
+objectives = ["length", "smoothness"]
+"""
