@@ -1,15 +1,13 @@
-"""AMOABC: the Adaptive Multi-Objective Artificial Bee Colony for pymoo."""
+"""AMOABC: the Adaptive Multi-Objective Artificial Bee Colony for pymoo.
 
-from pymoo_abc.algorithm import AMOABC
-from pymoo_abc.phi import (
-    RULES,
-    AMOABC1Phi,
-    AMOABC2Phi,
-    AMOABC3Phi,
-    CallablePhi,
-    ClassicPhi,
-    PhiRule,
-)
+The public names are imported on first use, so that ``pymoo-abc`` starts (and answers Ctrl-C)
+before pymoo is loaded.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Any
 
 __all__ = [
     "AMOABC",
@@ -21,3 +19,17 @@ __all__ = [
     "ClassicPhi",
     "PhiRule",
 ]
+
+_HOME = {"AMOABC": "pymoo_abc.algorithm"} | {name: "pymoo_abc.phi" for name in __all__[1:]}
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _HOME:
+        raise AttributeError(f"module 'pymoo_abc' has no attribute {name!r}")
+    value = getattr(importlib.import_module(_HOME[name]), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

@@ -4,11 +4,17 @@ One *cycle* (one pymoo iteration, ``n_gen``) is the paper's three phases, each o
 candidates evaluated through pymoo's evaluator (so ``ask``/``tell`` hands out one phase at a time):
 
 1. **employed**: every food source ``i`` makes one neighbour move (:mod:`pymoo_abc.search`) and
-   greedy selection (:mod:`pymoo_abc.selection`) keeps the better of source and candidate;
+   greedy selection (:mod:`pymoo_abc.selection`) keeps the better of source and candidate; a
+   share ``segment_rate`` of the moves are *segment moves*, which move one contiguous run of
+   variables as one piece (Eq. 6 with one coefficient pair per bee) instead of scattered
+   dimensions;
 2. **onlooker**: ``n_sources`` onlookers pick sources by the roulette of Eq. 7 over the fitness of
    :mod:`pymoo_abc.fitness`, move and select the same way;
 3. **scout**: up to ``n_scouts`` sources whose trial counter exceeds ``limit`` are abandoned and
    replaced by uniform random points (Eq. 8). The phase is skipped when nothing is abandoned.
+
+The colony starts from the ``n_sources`` best (NSGA-II's ranking) of an initial sample of
+``n_initial`` solutions (default ``4 * n_sources``), all of which are offered to the archive.
 
 After the archive update of a cycle (Pareto mode, ``reseed_after`` not ``None``), every source
 that has failed ``reseed_after`` times in a row is moved onto an archive member drawn with
@@ -58,14 +64,18 @@ from pymoo_abc.search import (
     neighbour_move,
     partners,
     repair_bounds,
+    segment_mask,
 )
-from pymoo_abc.selection import TIE_POLICIES, greedy_replace
+from pymoo_abc.selection import TIE_POLICIES, best_sources, greedy_replace
 from pymoo_abc.violation import NonFiniteWarning, evaluated_arrays, n_invalid
 
 _ALGORITHM_KWARGS = frozenset(inspect.signature(Algorithm.__init__).parameters) - {"self", "kwargs"}
 
 EMPLOYED, ONLOOKER, SCOUT = "employed", "onlooker", "scout"
 GUIDES = ("uniform", "crowding")
+
+#: ``n_initial=None``: the initial sample holds this many solutions per food source
+INITIAL_PER_SOURCE = 4
 
 # operator defaults (stateless; the output is deep-copied by ``Algorithm.setup``)
 FLOAT_RANDOM_SAMPLING = FloatRandomSampling()
@@ -169,9 +179,10 @@ class AMOABC(Algorithm):
     n_scouts : int
         Most sources abandoned per cycle (paper: 1; 0 disables the scout phase).
     sampling : Sampling, Population or ndarray
-        Initial food sources, as in pymoo's NSGA2; at least ``n_sources`` rows (extra rows are
-        ignored). A source with a NaN or infinite variable is refused (``ValueError``); an
-        already evaluated one with NaN or infinite objectives or constraints counts as invalid.
+        Initial sample, as in pymoo's NSGA2; at least ``n_sources`` rows (rows beyond
+        ``n_initial`` are ignored). A row with a NaN or infinite variable is refused
+        (``ValueError``); an already evaluated one with NaN or infinite objectives or
+        constraints counts as invalid.
     archive_size : int
         Bound on the external Pareto archive.
     phi : str, PhiRule or callable
@@ -231,6 +242,42 @@ class AMOABC(Algorithm):
         ``None`` (NSGA-II 0.193), against ``case1`` 0.172 / - / 0.167 / - / 0.151 and
         ``case2_four`` 317.2 / - / 315.1 / - / 315.1; ZDT1/ZDT3/DTLZ2 are equal for 8 and 20.
         20 is the compromise.
+    n_initial : int, optional
+        Size of the initial sample (at least ``n_sources``; default ``4 * n_sources``, i.e.
+        100, the population of pymoo's NSGA2). All of it is evaluated and offered to the
+        archive, and its ``n_sources`` best, ranked as NSGA-II's survival does
+        (:func:`~pymoo_abc.selection.best_sources`), become the food sources. A Population or
+        array with fewer rows is used whole. ``n_initial=n_sources`` is the paper's start. With
+        a start built around a few good solutions (the ``detour`` start of the path problems)
+        25 samples may miss the best of them: on ``case2_four`` (3,000 evaluations, 11 seeds,
+        with the segment moves below) the median hypervolume went from 316.0 to 317.0 (seed 1:
+        the best feasible initial length 84.008 among 25 samples, 83.925 among 100);
+        ZDT1/ZDT3/DTLZ2 (10,000 evaluations, 5 seeds) were unchanged within 0.001.
+    segment_rate : float
+        Probability that a move is a *segment move* (:mod:`pymoo_abc.search`) instead of the
+        per-dimension move: one contiguous run of variables (two-point crossover cuts) moves as
+        one piece by Eq. 6, with one ``phi`` and one pull ``psi ~ U[0, segment_guidance]``
+        toward the guide for the whole run. It mixes very different solutions without breaking
+        their pieces (a robot's consecutive waypoints), which the per-dimension move does not
+        do. 0 disables it (with ``n_initial=n_sources`` this is the previous algorithm, draw for
+        draw). Default 0.5. Measured with ``pymoo-abc bench`` (detour start, 3,000
+        evaluations, median HV of seeds 1-11; NSGA-II / MOEA/D in brackets): ``case1`` 0.148
+        without segment moves and 0.167 with the defaults (0.161 / 0.120), ``case2_four``
+        312.8 and 317.0 (316.8 / 315.5); on seeds 12-22 0.148 and 0.175 (0.160 / 0.120),
+        310.0 and 316.9 (316.7 / 314.5); at 10,000 evaluations 0.167 and 0.198 (0.180 /
+        0.128), 315.5 and 317.5 (318.9 / 316.9: NSGA-II keeps smoothing the single-point
+        front of ``case2_four`` after AMOABC's colony has collapsed). Rates 0.3 / 0.5 / 0.7
+        (with ``n_initial=100``, another random stream) gave ``case1`` 0.167 / 0.171 / 0.172
+        and ``case2_four`` 316.6 / 317.0 / 317.0; ZDT1/ZDT3/DTLZ2 at 10,000 evaluations stayed
+        within 0.001 of each other for all three and of the runs without segment moves.
+    segment_guidance : float
+        ``psi_max`` of the segment move (0: no pull, the run moves along ``x - x_k`` only).
+        Default 3.0, twice ``guidance``: the run is carried past the guide as often as short
+        of it. A smaller pull collapses the front on ZDT (rate 0.5, 10,000 evaluations, median
+        HV of 5 seeds, ZDT1 / ZDT3): 0.5 gave 0.770 / 1.170, 1.0 0.679 / 1.058, 1.5 0.867 /
+        1.315, 2.0 0.871 / 1.327, 3.0 0.872 / 1.328 (0.871 / 1.327 without segment moves); on
+        ``case1`` / ``case2_four`` (3,000 evaluations, 11 seeds) 1.5 / 2.0 / 3.0 gave 0.161 /
+        0.168 / 0.171 and 317.1 / 317.1 / 317.0.
     repair : {"clip", "random", "reflect"}
         How a coordinate that leaves the bounds is brought back (default clip; "random" was
         equal on the interior-optimum check and worse on ZDT1).
@@ -256,6 +303,9 @@ class AMOABC(Algorithm):
         guide: str = "crowding",
         reseed_after: int | None = 20,
         repair: str = "clip",
+        n_initial: int | None = None,
+        segment_rate: float = 0.5,
+        segment_guidance: float = 3.0,
         output: Output = AMOABC_OUTPUT,
         **kwargs: Any,
     ) -> None:
@@ -292,6 +342,13 @@ class AMOABC(Algorithm):
         if repair not in REPAIRS:
             raise ValueError(f"repair: expected one of {REPAIRS}, got {repair!r}")
         self.repair = repair
+        self.n_initial = None if n_initial is None else _check_int("n_initial", n_initial, 1)
+        if self.n_initial is not None and self.n_initial < self.n_sources:
+            raise ValueError(
+                f"n_initial: expected at least n_sources={self.n_sources}, got {n_initial!r}"
+            )
+        self.segment_rate = _check_float("segment_rate", segment_rate, 0.0, 1.0)
+        self.segment_guidance = _check_float("segment_guidance", segment_guidance, 0.0, math.inf)
         if not isinstance(sampling, (Sampling, Population, np.ndarray)):
             raise ValueError(
                 f"sampling: expected a pymoo Sampling, Population or ndarray, got {sampling!r}"
@@ -323,31 +380,40 @@ class AMOABC(Algorithm):
         self.xl, self.xu = _bounds(problem)
         self.n_invalid = 0
         self.limit_ = self.limit if self.limit is not None else self.n_sources * problem.n_var
+        self.n_initial_ = (
+            INITIAL_PER_SOURCE * self.n_sources if self.n_initial is None else self.n_initial
+        )
         self.dim_rate_ = auto_dim_rate(problem.n_var) if self.dim_rate == "auto" else self.dim_rate
         self._max_evals = max_evaluations(self.termination)
         self.phi.setup(self)
 
     def _initialize_infill(self) -> Population:
         pop = self.initialization.do(
-            self.problem, self.n_sources, algorithm=self, random_state=self.random_state
+            self.problem, self.n_initial_, algorithm=self, random_state=self.random_state
         )
         if len(pop) < self.n_sources:
             raise ValueError(
                 f"sampling: gave {len(pop)} solutions, fewer than n_sources={self.n_sources}"
             )
-        pop = pop[: self.n_sources]
+        pop = pop[: self.n_initial_]
         _check_sampling_X(pop.get("X"))
         return self._trim(pop)
 
     def _initialize_advance(self, infills: Population | None = None, **kwargs: Any) -> None:
-        self.pop = infills
-        self._X, F, self._CV = evaluated_arrays(self.problem, infills)
-        self.n_invalid += n_invalid(self._CV)
-        self._F = F if self.weights is None else (F @ self.weights)[:, None]
-        self.trials = np.zeros(len(infills), dtype=int)
-        self.pareto_archive = ParetoArchive(self.archive_size).add(infills, self._X, F, self._CV)
+        X, F, CV = evaluated_arrays(self.problem, infills)
+        self.n_invalid += n_invalid(CV)
+        self.pareto_archive = ParetoArchive(self.archive_size).add(infills, X, F, CV)
+        Fs = F if self.weights is None else (F @ self.weights)[:, None]
         if len(infills) < self.n_sources:  # the budget did not even allow the initial colony
             self.termination.terminate()
+            keep = np.arange(len(infills))
+        elif len(infills) > self.n_sources:
+            keep = np.sort(best_sources(Fs, CV, self.n_sources))
+        else:
+            keep = np.arange(len(infills))
+        self.pop = infills[keep]
+        self._X, self._F, self._CV = X[keep], Fs[keep], CV[keep]
+        self.trials = np.zeros(len(keep), dtype=int)
         self.phase = EMPLOYED
 
     def _infill(self) -> Population:
@@ -501,12 +567,35 @@ class AMOABC(Algorithm):
         phi = self.phi(self, shape)
         mask = move_mask(len(parents), n_var, self.dim_rate_, rng)
         guide = psi = None
-        if self.guidance > 0:
+        if self.guidance > 0 or (self.segment_rate > 0 and self.segment_guidance > 0):
             guide = self._guides(len(parents))
-            if guide is not None:
-                psi = rng.uniform(0.0, self.guidance, size=shape)
+        if guide is not None and self.guidance > 0:
+            psi = rng.uniform(0.0, self.guidance, size=shape)
         V = neighbour_move(X, partner, phi, mask, guide, psi)
+        if self.segment_rate > 0:
+            V = self._segment_moves(V, X, partner, guide)
         return repair_bounds(V, X, self.xl, self.xu, self.repair, rng)
+
+    def _segment_moves(self, V, X, partner, guide) -> np.ndarray:
+        """Turn a ``segment_rate`` share of the rows of ``V`` into segment moves.
+
+        Such a row moves one contiguous run of variables (:func:`~pymoo_abc.search.segment_mask`)
+        by Eq. 6 with one ``phi`` (the rule's first column) and one
+        ``psi ~ U[0, segment_guidance]`` for the whole run, toward the row's guide.
+        """
+        rng = self.random_state
+        rows = np.flatnonzero(rng.random(len(X)) < self.segment_rate)
+        if len(rows) == 0:
+            return V
+        n, n_var = len(rows), X.shape[1]
+        phi = np.broadcast_to(self.phi(self, (n, n_var)), (n, n_var))[:, :1]
+        mask = segment_mask(n, n_var, rng)
+        g = psi = None
+        if guide is not None and self.segment_guidance > 0:
+            g, psi = guide[rows], rng.uniform(0.0, self.segment_guidance, size=(n, 1))
+        V = V.copy()
+        V[rows] = neighbour_move(X[rows], partner[rows], phi, mask, g, psi)
+        return V
 
     def _greedy(self, parents: np.ndarray, off: Population, X, F, CV) -> None:
         prefer = None

@@ -10,6 +10,20 @@ The first term is Eq. 6; the second is the gbest-guided ABC pull toward the arch
 (``psi_max = 0`` switches it off). The mask ``m`` moves each dimension with probability
 ``dim_rate`` and always at least one, so ``dim_rate -> 0`` is the classic "one dimension per
 move". Values that leave the box are repaired (:func:`repair_bounds`).
+
+The *segment move* is the same formula with a different mask and coefficients: the mask is
+one contiguous run of variables ``[s, e)`` (:func:`segment_mask`, the cut points of a two-point
+crossover) and ``phi``, ``psi`` are one number per bee instead of one per dimension,
+
+.. math:: v_{rj} = x_{ij} + [s_r \\le j < e_r]\\,\\big[\\phi_r (x_{ij} - x_{kj})
+          + \\psi_r (a_{j} - x_{ij})\\big],
+
+so the run moves as one piece: with ``phi_r = 0, psi_r = 1`` it is the guide's run copied
+into the source (a two-point crossover with the guide), ``psi_r > 1`` carries it past the guide.
+A run of neighbouring variables keeps together what a problem stores together (a robot's
+consecutive waypoints), so two very different solutions are mixed without breaking either one's
+pieces, which the per-dimension move does not do. AMOABC makes a share ``segment_rate`` of its
+moves this way.
 """
 
 from __future__ import annotations
@@ -42,6 +56,31 @@ def move_mask(
     mask = random_state.random((n, n_var)) < dim_rate
     mask[np.arange(n), random_state.integers(0, n_var, size=n)] = True
     return mask
+
+
+def segment_mask(n: int, n_var: int, random_state: np.random.Generator) -> np.ndarray:
+    """Boolean mask ``(n, n_var)``, each row ``True`` on one contiguous run ``[s, e)``.
+
+    The two cut points are distinct draws from ``0..n_var`` (those of a two-point crossover),
+    so every run holds at least one variable and, for ``n_var > 1``, never all of them: a row
+    is ``s <= j < e`` with ``(s, e)`` uniform over the ``n_var (n_var + 1) / 2`` pairs
+    ``0 <= s < e <= n_var``, except that ``(0, n_var)`` is replaced by ``(1, n_var)`` or
+    ``(0, n_var - 1)`` with equal probability. The run's mean length is about ``n_var / 3``.
+    """
+    if n_var < 1:
+        raise ValueError(f"n_var: expected a positive integer, got {n_var}")
+    if n_var == 1:
+        return np.ones((n, 1), dtype=bool)
+    a = random_state.integers(0, n_var + 1, size=n)
+    b = (a + random_state.integers(1, n_var + 1, size=n)) % (n_var + 1)  # b != a
+    s, e = np.minimum(a, b), np.maximum(a, b)
+    # the whole vector would be the donor itself, not a mix: drop its first or last variable
+    whole = (s == 0) & (e == n_var)
+    first = random_state.random(n) < 0.5
+    s = np.where(whole & first, 1, s)
+    e = np.where(whole & ~first, n_var - 1, e)
+    j = np.arange(n_var)
+    return (j >= s[:, None]) & (j < e[:, None])
 
 
 def partners(parents: np.ndarray, n_sources: int, random_state: np.random.Generator) -> np.ndarray:

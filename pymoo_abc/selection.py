@@ -116,3 +116,38 @@ def greedy_replace(
         take_feas = cand_le | (~parent_le & take_tie)
     both_feas = (CV_parent <= 0) & (CV_cand <= 0)
     return np.where(both_feas, take_feas, CV_cand <= CV_parent)
+
+
+def best_sources(F: np.ndarray, CV: np.ndarray, n: int) -> np.ndarray:
+    """Indices of the ``n`` best rows, as NSGA-II's survival ranks them.
+
+    Feasible rows come first, front by front of the non-dominated sorting, each front by
+    decreasing crowding distance (:func:`pymoo_abc.diversity.crowding_distance`; boundary points
+    first); then the infeasible rows by increasing violation, invalid rows last. Ties keep the
+    row order.
+
+    Parameters
+    ----------
+    F : ndarray, shape (N, n_obj)
+        Objectives (the weighted-sum mode passes its single column of scalar costs).
+    CV : ndarray, shape (N,)
+        Constraint violations (0 feasible, ``inf`` invalid).
+    n : int
+        How many to return (at most ``N``).
+    """
+    from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
+
+    from pymoo_abc.diversity import crowding_distance
+
+    F, CV = mark_invalid(F, CV)
+    feasible = np.flatnonzero(CV <= 0)
+    order: list[np.ndarray] = []
+    if len(feasible):
+        fronts = NonDominatedSorting().do(F[feasible], n_stop_if_ranked=n)
+        for front in fronts:
+            front = np.asarray(front)
+            cd = crowding_distance(F[feasible[front]])
+            order.append(feasible[front[np.argsort(-cd, kind="stable")]])
+    infeasible = np.flatnonzero(~(CV <= 0))
+    order.append(infeasible[np.argsort(CV[infeasible], kind="stable")])
+    return np.concatenate(order)[:n]

@@ -56,7 +56,14 @@ def tasks_for(arenas, runs: int) -> list[Task]:
     tasks = []
     for arena in arenas:
         n_src = PAPER_SOURCES[arena]
-        opts = {"n_sources": n_src, "limit": PAPER_LIMIT, "n_scouts": PAPER_SCOUTS}
+        # the paper's colony: its initial sample is its sources, and only the ABC move
+        opts = {
+            "n_sources": n_src,
+            "limit": PAPER_LIMIT,
+            "n_scouts": PAPER_SCOUTS,
+            "n_initial": n_src,
+            "segment_rate": 0.0,
+        }
         budget = n_src * (1 + 2 * PAPER_CYCLES) + PAPER_SCOUTS * PAPER_CYCLES
         for kind, sampling in (("random", "random"), ("seeded", "detour")):
             for rule in RULES:

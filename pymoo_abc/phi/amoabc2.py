@@ -38,7 +38,8 @@ class AMOABC2Phi(PhiRule):
         candidates = [n_gen]
         if math.isfinite(n_eval):
             n = algorithm.n_sources
-            candidates.append(1 + math.ceil(max(n_eval - n, 0) / (2 * n)))
+            n0 = getattr(algorithm, "n_initial_", n)  # the initial sample (AMOABC.n_initial)
+            candidates.append(1 + math.ceil(max(n_eval - n0, 0) / (2 * n)))
         max_iteration = min(candidates)
         if not math.isfinite(max_iteration):
             raise ValueError(

@@ -110,3 +110,17 @@ def test_solve_checks_its_outputs_before_the_run(run_cli, tmp_path, monkeypatch)
     )
     status, _, err = run_cli("solve", "case1", "--gif", tmp_path / "a.gif")
     assert status == 2 and "not writable" in err
+
+
+def test_solve_rejects_an_arena_that_can_never_be_feasible(run_cli, tmp_path):
+    """Two robots starting closer than min_separation: refused at load, naming them, exit 2."""
+    arena = tmp_path / "tight.toml"
+    arena.write_text(
+        'bounds = [0, 0, 10, 10]\nrobot_radius = 0.25\n'
+        "[[robots]]\nstart = [1, 1]\ntarget = [9, 9]\n"
+        "[[robots]]\nstart = [1, 1.3]\ntarget = [9, 1]\n"
+    )
+    status, stdout, err = run_cli("solve", arena, "--n-eval", "100")
+    assert status == 2 and stdout == ""
+    assert "robots 0 and 1" in err and "min_separation" in err
+    assert len(err.strip().splitlines()) == 1

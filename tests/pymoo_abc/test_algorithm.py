@@ -157,7 +157,8 @@ def test_ask_tell_matches_minimize():
     while alg.has_next():
         pop = alg.ask()
         phases.append(alg.phase)
-        assert isinstance(pop, Population) and 0 < len(pop) <= 10
+        largest = 40 if not phases[:-1] else 10  # the initial sample: 4 * n_sources
+        assert isinstance(pop, Population) and 0 < len(pop) <= largest
         F = problem.evaluate(pop.get("X"))
         pop.set("F", F)
         alg.evaluator.eval(problem, pop)  # counts the evaluations, F already set
