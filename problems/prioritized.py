@@ -35,6 +35,28 @@ One robot
     With ``timing="none"`` (the paper's model) only stage 1 without waits and untimed tents
     are available; with ``"departure"`` only delays.
 
+Lanes (keep right; option ``lanes``, default on)
+    In an aisle at least two separations wide but too narrow to pass a robot on its centre
+    line, the first planned robot of a head-on pair takes the centre line and its partner can
+    only wait in a side opening, or outside, until it has passed.
+    So when a robot's best candidate costs more than :data:`LANE_TRIGGER` separations, a
+    planned robot ``j`` it meets head-on (:data:`HEAD_ON_ANGLE`) is moved to a *lane*
+    (:func:`lane_paths`: its path, or one long segment of it, shifted right by just over
+    ``min_separation / 2``; obstacle-free, inside the bounds, within ``n_waypoints`` corners)
+    that is clear of every other planned robot (also those planned after ``j``: the plan
+    stays pairwise clear), and the robot is planned beside it, on its shortest path or its
+    own lane. This replaces its candidate when the two together cost less (waits plus
+    ``detour_cost`` times extra length). Lanes are tried after the detours, and only then:
+    trying them first whenever the wait is long was faster and shortened warehouse_swap20/50
+    but lengthened ring_swap6's plan (1.15 % -> 1.65 % over the shortest paths).
+
+Speed
+    Before the exact kernel, a space-time broad phase (:func:`problems._pairs.window_boxes`)
+    drops the (candidate, robot) pairs whose boxes never come within the separation;
+    trajectories lose repeated breakpoints (zero waits) and points passed straight through;
+    a wait at a waypoint is only tried when the trajectory without it has no conflict before
+    that waypoint (a wait cannot change what happens before it), likewise at a tent's apex.
+
 Restarts
     If no candidate is clear, the robot that blocks the best candidate most is found and the
     failed robot is moved to just before it in the order; planning resumes from there (the
@@ -58,17 +80,25 @@ from typing import Any
 
 import numpy as np
 import shapely
+import shapely.ops
 from pymoo.core.sampling import Sampling
 
-from ._pairs import Legs, pair_closest
+from ._pairs import MAX_WINDOWS, Legs, pair_closest, window_boxes
 from .arena import Arena
 from .geometry import close_pairs, interior_length, prepare_edges
 from .problem import TIMINGS
 from .sampling import merge_corners, reference_waypoints
 from .shortest_path import shortest_path
-from .trajectory import arc_lengths, polyline_lengths, schedule
+from .trajectory import arc_lengths, polyline_lengths, positions_at, schedule
 
-__all__ = ["Plan", "PrioritizedSampling", "check_plan", "prioritized_plan", "tent_paths"]
+__all__ = [
+    "Plan",
+    "PrioritizedSampling",
+    "check_plan",
+    "lane_paths",
+    "prioritized_plan",
+    "tent_paths",
+]
 
 #: Relative safety margin on ``min_separation`` used while planning.
 MARGIN = 1e-6
@@ -79,8 +109,26 @@ TENT_HALF_WIDTHS = (1.0, 2.0, 4.0, 8.0)
 MAX_TENT_CENTRES = 48
 #: Most (tent, wait) candidates of one timed tent search.
 MAX_TIMED_TENTS = 20000
+#: The corridor path is tried when waiting and tents cost more than this many separations.
+CORRIDOR_TRIGGER = 2.0
+#: Lanes: a robot whose best plan costs more than ``LANE_TRIGGER`` separations tries lanes.
+LANE_TRIGGER = 2.0
+#: Lane ramp lengths (multiples of the separation): run from the path onto its lane.
+LANE_RAMPS = (8.0, 4.0, 2.0)
+#: Two robots meet head-on when their velocities point more than this many degrees apart.
+HEAD_ON_ANGLE = 135.0
+#: Most lanes kept per robot, and most planned robots moved to a lane for one robot.
+MAX_LANES = 4
+LANE_PARTNERS = 2
+#: Tries of :class:`PrioritizedSampling` (noise halved each time) to keep a perturbed path
+#: out of the obstacles before it falls back to the plan's path.
+FREE_TRIES = 4
 #: Pair rows per exact check block (bounds the memory of one check).
 _PAIR_BLOCK = 1 << 16
+#: Boxes per block of the space-time broad phase of one check.
+_BOX_BLOCK = 1 << 18
+#: Velocity difference below which a waypoint is passed straight through (unit speed).
+_STRAIGHT = 1e-12
 
 
 @dataclass(frozen=True)
@@ -107,6 +155,8 @@ class Plan:
         Robots whose chosen detour needed more corners than ``n_waypoints``.
     restarts : int
         How often the order was changed.
+    lanes : int
+        How often a planned robot was moved to a lane (see :func:`prioritized_plan`).
     alternatives : tuple
         ``(robot, path, delay, waits)``: for robots that waited, their best clear detour;
         for robots that detoured, their best clear wait on the shortest path (each clear of
@@ -123,6 +173,7 @@ class Plan:
     over_corners: tuple[int, ...] = ()
     restarts: int = 0
     alternatives: tuple = field(default=(), repr=False)
+    lanes: int = 0
 
     @property
     def length(self) -> float:
@@ -235,6 +286,60 @@ def tent_paths(
     return out, p + 1, corners.astype(int)
 
 
+def lane_paths(base: np.ndarray, offset: float, ramps: Sequence[float]) -> list[np.ndarray]:
+    """Lane variants of a polyline: parts of it shifted to its right by ``offset``.
+
+    For every ramp length ``r`` (longest useful first): the whole path between arc lengths
+    ``r`` and ``length - r`` shifted right (mitred corners), joined straight to the start and
+    the target; and, for every segment longer than ``4 r`` (when the path has several), that
+    segment alone shifted right between ``r`` from its ends. Two robots going opposite ways
+    on the same line, each on its lane, pass ``2 offset`` apart. Obstacles are not checked.
+
+    Parameters
+    ----------
+    base : ndarray, shape (K, 2)
+    offset : float
+        Shift to the right of the direction of travel, ``> 0``.
+    ramps : sequence of float
+        Ramp lengths ``> 0``.
+
+    Returns
+    -------
+    list of ndarray
+        Polylines ``(K', 2)`` from ``base[0]`` to ``base[-1]`` (no repeated points).
+
+    Examples
+    --------
+    >>> lane = lane_paths(np.array([[0.0, 0.0], [10.0, 0.0]]), 0.5, [2.0])[0]
+    >>> lane.tolist()
+    [[0.0, 0.0], [2.0, -0.5], [8.0, -0.5], [10.0, 0.0]]
+    """
+    base = np.asarray(base, dtype=float)
+    keep = np.ones(len(base), dtype=bool)
+    keep[1:] = np.any(np.diff(base, axis=0) != 0, axis=1)
+    base = base[keep]
+    if len(base) < 2:
+        return []
+    line = shapely.LineString(base)
+    total = line.length
+    cum = arc_lengths(base)
+    seg = np.diff(base, axis=0) / np.diff(cum)[:, None]
+    right = np.column_stack([seg[:, 1], -seg[:, 0]])
+    out = []
+    for r in ramps:
+        if total > 3.0 * r:
+            mid = shapely.ops.substring(line, r, total - r)
+            off = shapely.offset_curve(mid, -offset, join_style="mitre", mitre_limit=4.0)
+            if off.geom_type == "LineString" and not off.is_empty:
+                out.append(np.vstack([base[:1], np.asarray(off.coords)[:, :2], base[-1:]]))
+        if len(base) > 2:
+            for k in np.flatnonzero(np.diff(cum) > 4.0 * r):
+                a = base[k] + r * seg[k] + offset * right[k]
+                b = base[k + 1] - r * seg[k] + offset * right[k]
+                out.append(np.vstack([base[: k + 1], a, b, base[k + 1 :]]))
+    return out
+
+
 def _quadratic_grid(top: float, n: int) -> np.ndarray:
     """``n`` values in ``(0, top]``, quadratically spaced (fine near 0)."""
     return top * (np.arange(1, n + 1) / n) ** 2
@@ -251,25 +356,85 @@ def _pad(times: np.ndarray, points: np.ndarray, m: int) -> tuple[np.ndarray, np.
 
 
 def _distances(
-    cand_t: np.ndarray, cand_p: np.ndarray, near_t: np.ndarray, near_p: np.ndarray
-) -> np.ndarray:
-    """Exact closest approach of every candidate to every near robot, ``(C, P)``."""
+    cand_t: np.ndarray, cand_p: np.ndarray, near_t: np.ndarray, near_p: np.ndarray, reach: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Closest approach of every candidate to every near robot and its time, both ``(C, P)``.
+
+    The candidates are compressed here (:func:`_compress`); the near robots come compressed.
+
+    Exact for every pair that comes within ``reach``; a pair whose space-time boxes (see
+    :func:`problems._pairs.window_boxes`) never come within ``reach`` is not computed and gets
+    distance ``inf`` (time ``inf``).
+    """
     c, n = len(cand_t), len(near_t)
+    d_out = np.full((c, n), np.inf)
+    t_out = np.full((c, n), np.inf)
     if n == 0 or c == 0:
-        return np.full((c, n), np.inf)
+        return d_out, t_out
+    cand_t, cand_p = _compress(cand_t, cand_p)
     m = max(cand_t.shape[1], near_t.shape[1])
     cand_t, cand_p = _pad(cand_t, cand_p, m)
     near_t, near_p = _pad(near_t, near_p, m)
-    out = np.empty((c, n))
-    per = max(1, _PAIR_BLOCK // n)
+    horizon = float(max(cand_t[:, -1].max(), near_t[:, -1].max()))
+    h = max(4.0 * reach, horizon / MAX_WINDOWS, 1e-12)
+    n_win = max(1, int(np.ceil(horizon / h)))
+    nlo, nhi = window_boxes(near_t, near_p, h, n_win)  # (P, W, 2)
+    nlo, nhi = nlo - reach, nhi + reach
+    per = max(1, _BOX_BLOCK // (n * n_win))
+    rows, cols = [], []
     for c0 in range(0, c, per):  # blocks of candidates: bounded memory
-        ct, cp = cand_t[c0 : c0 + per], cand_p[c0 : c0 + per]
-        legs = Legs(np.concatenate([near_t, ct]), np.concatenate([near_p, cp]))
-        ra = n + np.repeat(np.arange(len(ct)), n)
-        rb = np.tile(np.arange(n), len(ct))
-        d, _ = pair_closest(legs, ra, rb)
-        out[c0 : c0 + len(ct)] = d.reshape(len(ct), n)
-    return out
+        clo, chi = window_boxes(cand_t[c0 : c0 + per], cand_p[c0 : c0 + per], h, n_win)
+        hit = (clo[:, None] <= nhi[None]) & (nlo[None] <= chi[:, None])  # (c, P, W, 2)
+        r, q = np.nonzero(np.all(hit, axis=3).any(axis=2))
+        rows.append(r + c0)
+        cols.append(q)
+    ra, rb = np.concatenate(rows), np.concatenate(cols)
+    for r0 in range(0, len(ra), _PAIR_BLOCK):  # blocks of pairs: bounded memory
+        a, b = ra[r0 : r0 + _PAIR_BLOCK], rb[r0 : r0 + _PAIR_BLOCK]
+        used, inv = np.unique(a, return_inverse=True)
+        legs = Legs(np.concatenate([near_t, cand_t[used]]), np.concatenate([near_p, cand_p[used]]))
+        d, t = pair_closest(legs, n + inv, b)
+        d_out[a, b], t_out[a, b] = d, t
+    return d_out, t_out
+
+
+def _compact(times: np.ndarray, points: np.ndarray, keep: np.ndarray):
+    """Rows reduced to their kept breakpoints, padded by repeating the last one."""
+    counts = keep.sum(axis=1)
+    k = int(counts.max())
+    if k == times.shape[1]:
+        return times, points
+    order = np.argsort(~keep, axis=1, kind="stable")[:, :k]  # kept points first, in order
+    rows = np.arange(len(times))[:, None]
+    t, p = times[rows, order], points[rows, order]
+    pad = np.arange(k)[None, :] >= counts[:, None]
+    t = np.where(pad, times[:, -1:], t)
+    p = np.where(pad[..., None], points[:, -1:], p)
+    return t, p
+
+
+def _compress(times: np.ndarray, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The same trajectories with fewer breakpoints (cheaper exact checks).
+
+    Dropped: a breakpoint that repeats its predecessor (same time and point: a zero wait), then
+    one between two legs of the same velocity (a waypoint passed straight through). The last
+    breakpoint always stays; rows are padded to a common size.
+    """
+    if times.shape[1] <= 2:
+        return times, points
+    keep = np.ones(times.shape, dtype=bool)
+    keep[:, 1:] = (np.diff(times, axis=1) > 0) | np.any(np.diff(points, axis=1) != 0, axis=2)
+    keep[:, -1] = True
+    times, points = _compact(times, points, keep)
+    if times.shape[1] <= 2:
+        return times, points
+    dt = np.diff(times, axis=1)
+    vel = np.diff(points, axis=1) / np.where(dt > 0, dt, 1.0)[..., None]
+    straight = (dt[:, 1:] > 0) & (dt[:, :-1] > 0)
+    straight &= np.all(np.abs(vel[:, 1:] - vel[:, :-1]) <= _STRAIGHT, axis=2)
+    keep = np.ones(times.shape, dtype=bool)
+    keep[:, 1:-1] = ~straight
+    return _compact(times, points, keep)
 
 
 @dataclass
@@ -292,9 +457,21 @@ class _Planner:
     """State of one planning run: the arena, the robots' references, the planned trajectories."""
 
     def __init__(
-        self, arena: Arena, n_waypoints: int, timing: str, max_wait: float, detour_cost: float
+        self,
+        arena: Arena,
+        n_waypoints: int,
+        timing: str,
+        max_wait: float,
+        detour_cost: float,
+        lanes: bool = True,
     ) -> None:
         self.arena = arena
+        # two robots on opposite lanes are just over min_separation apart
+        self.lane_offset = 0.5 * arena.min_separation * (1.0 + 10 * MARGIN) if lanes else 0.0
+        self._lanes: dict[int, list[np.ndarray]] = {}
+        self.chosen: dict[int, _Choice] = {}
+        #: planned trajectories with fewer breakpoints (:func:`_compress`), ``(1, M_i)`` each
+        self.packed: dict[int, tuple[np.ndarray, np.ndarray]] = {}
         self.detour_cost = detour_cost
         xmin, ymin, xmax, ymax = arena.bounds
         self._size = max(xmax - xmin, ymax - ymin)
@@ -329,32 +506,66 @@ class _Planner:
         hit = shapely.dwithin(self.lines[idx], shapely.linestrings(path), reach)
         return idx[hit]
 
-    def check(self, paths: np.ndarray, dwell: np.ndarray, near: np.ndarray) -> np.ndarray:
-        """Distances ``(C, P)`` of candidates (polylines ``(C, K, 2)``, dwell ``(C, K)``)."""
+    def check(
+        self, paths: np.ndarray, dwell: np.ndarray, near: np.ndarray, with_times: bool = False
+    ) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
+        """Distances ``(C, P)`` of candidates (polylines ``(C, K, 2)``, dwell ``(C, K)``).
+
+        ``inf`` for a pair that cannot come within ``min_separation``; with ``with_times`` also
+        the time of each closest approach.
+        """
         t, p = schedule(paths, dwell[:, 0], dwell[:, 1:-1])
-        return _distances(t, p, self.times[near], self.points[near])
+        rows = [self.packed[int(j)] for j in near]
+        m = max((r[0].shape[1] for r in rows), default=2)
+        padded = [_pad(*r, m) for r in rows]
+        near_t = np.concatenate([r[0] for r in padded]) if rows else np.zeros((0, m))
+        near_p = np.concatenate([r[1] for r in padded]) if rows else np.zeros((0, m, 2))
+        d, when = _distances(t, p, near_t, near_p, self.need)
+        return (d, when) if with_times else d
 
     # -- timing grids --------------------------------------------------------------------------
-    def dwell_grid(self, k: int, points: Sequence[int]) -> np.ndarray:
-        """Dwell candidates ``(C, k)``: none, a delay, a wait at one of ``points``, or both."""
-        rows = [np.zeros((1, k))]
-        if self.timing == "none":
-            return rows[0]
-        fine = _quadratic_grid(self.max_wait, 32)
-        coarse = _quadratic_grid(self.max_wait, 8)
-        d = np.zeros((len(fine), k))
-        d[:, 0] = fine
-        rows.append(d)
-        if self.timing == "waits":
-            for j in points:
-                w = np.zeros((len(fine), k))
-                w[:, j] = fine
-                rows.append(w)
-                both = np.zeros((len(coarse) ** 2, k))
-                both[:, 0] = np.repeat(coarse, len(coarse))
-                both[:, j] = np.tile(coarse, len(coarse))
+    def dwell_grid(self, path: np.ndarray, near: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Dwell candidates ``(C, K)`` of one polyline and their distances ``(C, P)``.
+
+        None, a delay, a wait at one waypoint, or a (coarser) delay and a wait. A wait at
+        waypoint ``j`` leaves the trajectory unchanged until the robot reaches ``j``, so it is
+        tried only when the same trajectory without it (delay alone, or nothing) has its first
+        conflict no earlier than that (bounded by its earliest closest approach below the
+        separation): the others cannot be clear and are not checked.
+        """
+        k = len(path)
+        first = np.zeros((1, k))
+        if self.timing != "none":
+            fine = _quadratic_grid(self.max_wait, 32)
+            delays = np.zeros((len(fine), k))
+            delays[:, 0] = fine
+            first = np.concatenate([first, delays])
+        d, when = self.check(np.broadcast_to(path, (len(first), k, 2)), first, near, True)
+        if self.timing != "waits" or k < 3:
+            return first, d
+        bound = np.where(d < self.need, when, np.inf).min(axis=1)  # first conflict, at most
+        if not np.isfinite(bound[0]):  # clear without waiting
+            return first, d
+        reach = arc_lengths(path)[1:-1] + 1e-9 * self._size  # time of reaching each waypoint
+        rows = []
+        for j in np.flatnonzero(reach <= bound[0]) + 1:  # a wait alone at waypoint j
+            w = np.zeros((len(fine), k))
+            w[:, j] = fine
+            rows.append(w)
+        coarse = np.arange(3, len(fine), 4)  # every fourth delay
+        for c in coarse:
+            if not np.isfinite(bound[1 + c]):
+                continue
+            for j in np.flatnonzero(fine[c] + reach <= bound[1 + c]) + 1:
+                both = np.zeros((len(coarse), k))
+                both[:, 0] = fine[c]
+                both[:, j] = fine[coarse]
                 rows.append(both)
-        return np.concatenate(rows)
+        if not rows:
+            return first, d
+        more = np.concatenate(rows)
+        d2 = self.check(np.broadcast_to(path, (len(more), k, 2)), more, near)
+        return np.concatenate([first, more]), np.concatenate([d, d2])
 
     def refine(self, path: np.ndarray, dwell: np.ndarray, near: np.ndarray) -> np.ndarray:
         """Lower each nonzero entry of a clear dwell to its smallest clear value."""
@@ -394,9 +605,12 @@ class _Planner:
         top = paths[np.arange(len(paths)), apex]
         ok = (top[:, 0] >= xmin) & (top[:, 0] <= xmax) & (top[:, 1] >= ymin) & (top[:, 1] <= ymax)
         paths, apex, corners = paths[ok], apex[ok], corners[ok]
-        p, q = paths[:, :-1].reshape(-1, 2), paths[:, 1:].reshape(-1, 2)
-        inside = interior_length(p, q, self.edges).reshape(len(paths), -1).sum(axis=1)
-        free = inside <= 0.0
+        # only the two legs to the apex are new: the rest lies on the (obstacle-free) base path
+        rows = np.arange(len(paths))
+        ends = np.stack([paths[rows, apex - 1], paths[rows, apex + 1]], axis=1)  # (C, 2, 2)
+        tops = np.repeat(paths[rows, apex][:, None], 2, axis=1)
+        inside = interior_length(ends.reshape(-1, 2), tops.reshape(-1, 2), self.edges)
+        free = inside.reshape(len(paths), 2).sum(axis=1) <= 0.0
         return paths[free], apex[free], corners[free]
 
     def cost(self, i: int, length: np.ndarray, waited: np.ndarray) -> np.ndarray:
@@ -405,9 +619,7 @@ class _Planner:
 
     def wait_stage(self, i: int, path: np.ndarray, near: np.ndarray, detour: bool):
         """Best clear timing of one polyline ``(K, 2)``: (choice or None, its cost, fallback)."""
-        k = len(path)
-        dwell = self.dwell_grid(k, range(1, k - 1))
-        d = self.check(np.broadcast_to(path, (len(dwell), k, 2)), dwell, near)
+        dwell, d = self.dwell_grid(path, near)
         short = np.maximum(self.sep - d, 0.0).sum(axis=1)
         j = int(np.argmin(short))
         fallback = (float(short[j]), int(near[int(np.argmax(self.sep - d[j]))]), path, dwell[j])
@@ -419,30 +631,56 @@ class _Planner:
         cost = float(self.cost(i, polyline_lengths(path), dw.sum()))
         return _Choice(path, dw, True, detour), cost, fallback
 
-    def plan_robot(self, i: int, planned: Sequence[int]) -> tuple[_Choice, _Choice | None]:
-        """The chosen candidate of robot ``i`` and an alternative of the other kind, if any."""
+    def plan_robot(
+        self, i: int, planned: Sequence[int]
+    ) -> tuple[_Choice, _Choice | None, tuple[int, _Choice] | None]:
+        """Robot ``i``'s chosen candidate, an alternative of the other kind (or None), and the
+        lane replan ``(j, choice of j)`` of a planned robot it relies on (or None)."""
         ref = self.ref[i]
         near = self.near(planned, ref, self.need)
         if not len(near):
-            return _Choice(ref, np.zeros(len(ref)), True, False), None
+            return _Choice(ref, np.zeros(len(ref)), True, False), None, None
         wait, wait_cost, fallback = self.wait_stage(i, ref, near, False)
         if wait is not None and wait_cost == 0:
-            return wait, None
+            return wait, None, None
+        chosen, best, other = self.options(i, planned, near, wait, wait_cost, fallback)
+        if self.lane_offset > 0 and best > LANE_TRIGGER * self.sep:
+            heads = self.head_on(ref, near)
+            lane = self.lane_replan(i, planned, heads, best)
+            if lane is not None:
+                return lane[0], None, lane[1]
+        return chosen, other, None
+
+    def head_on(self, path: np.ndarray, near: np.ndarray) -> np.ndarray:
+        """Robots of ``near`` that the shortest path (no waiting) meets head-on, nearest first.
+
+        A meeting is a closest approach below the separation; head-on when the two velocities
+        there point more than :data:`HEAD_ON_ANGLE` degrees apart (moving robots only).
+        """
+        zero = np.zeros((1, len(path)))
+        d, when = self.check(path[None], zero, near, True)
+        d, when = d[0], when[0]
+        hit = np.flatnonzero(d < self.need)
+        if not len(hit):
+            return hit
+        t_i, p_i = schedule(path[None], zero[:, 0], zero[:, 1:-1])
+        step = 1e-6 * self._size
+        keep = []
+        for c in hit[np.argsort(d[hit])]:
+            j = int(near[c])
+            ts = np.array([when[c] - step, when[c] + step])
+            vi = np.diff(positions_at(t_i[0], p_i[0], ts), axis=0)[0]
+            vj = np.diff(positions_at(self.times[j], self.points[j], ts), axis=0)[0]
+            norm = np.hypot(*vi) * np.hypot(*vj)
+            if norm > 0 and vi @ vj < math.cos(math.radians(HEAD_ON_ANGLE)) * norm:
+                keep.append(j)
+        return np.asarray(keep, dtype=int)
+
+    def options(self, i, planned, near, wait, wait_cost, fallback):
+        """Best candidate of robot ``i`` (waits, corridor path, tents): choice, cost, other."""
+        ref = self.ref[i]
         options = [] if wait is None else [(wait_cost, wait)]
         fallbacks = [fallback]
-        # the shortest path around the swept corridors of the robots it meets
-        d0 = self.check(ref[None], np.zeros((1, len(ref))), near)[0]
-        around = self.corridor_path(i, near[d0 < self.need])
-        if around is not None:
-            near_c = self.near(planned, around, self.need)
-            if len(near_c):
-                choice, cost, fb = self.wait_stage(i, around, near_c, True)
-                fallbacks.append(fb)
-            else:
-                choice = _Choice(around, np.zeros(len(around)), True, True)
-                cost = float(self.cost(i, polyline_lengths(around), 0.0))
-            if choice is not None:
-                options.append((cost, choice))
         # tent detours of the shortest path
         bound = min((c for c, _ in options), default=np.inf)
         near_t = self.near(planned, self.base[i], self.need * (1.0 + max(TENT_AMPLITUDES)))
@@ -452,13 +690,29 @@ class _Planner:
                 fallbacks.append(fb)
             if tent is not None:
                 options.append((cost, tent))
+        # the shortest path around the swept corridors of the robots it meets (costly: only
+        # when waiting and tents cost more than CORRIDOR_TRIGGER separations)
+        best = min((c for c, o in options if not o.over), default=np.inf)
+        if best > CORRIDOR_TRIGGER * self.sep:
+            d0 = self.check(ref[None], np.zeros((1, len(ref))), near)[0]
+            around = self.corridor_path(i, near[d0 < self.need])
+            if around is not None:
+                near_c = self.near(planned, around, self.need)
+                if len(near_c):
+                    choice, cost, fb = self.wait_stage(i, around, near_c, True)
+                    fallbacks.append(fb)
+                else:
+                    choice = _Choice(around, np.zeros(len(around)), True, True)
+                    cost = float(self.cost(i, polyline_lengths(around), 0.0))
+                if choice is not None:
+                    options.append((cost, choice))
         if not options:
             short, blocker, path, dwell = min(fallbacks, key=lambda f: f[0])
-            return _Choice(path, dwell, False, path is not ref, blocker=blocker), None
+            return _Choice(path, dwell, False, path is not ref, blocker=blocker), np.inf, None
         options.sort(key=lambda o: (o[1].over, o[0]))
-        chosen = options[0][1]
+        cost, chosen = options[0]
         other = [c for _, c in options[1:] if c.detour != chosen.detour and not c.over]
-        return chosen, (other[0] if other else None)
+        return chosen, (np.inf if chosen.over else cost), (other[0] if other else None)
 
     def corridor_path(self, i: int, others: np.ndarray) -> np.ndarray | None:
         """Robot ``i``'s shortest path avoiding the swept corridors of ``others`` (waypoints).
@@ -523,12 +777,28 @@ class _Planner:
         base_cost = self.cost(i, length, 0.0)
         fallback = None
         within = corners <= self.n_wp
+        # a tent leaves the base path at arc length `leave`: until then it is the base path, so
+        # it cannot clear a conflict that the base path (with the same delay) meets before
+        grid = _quadratic_grid(self.max_wait, 24)
+        base, eps = self.base[i], 1e-9 * self._size
+        lead = np.zeros((1 if self.timing == "none" else 1 + len(grid), len(base)))
+        lead[1:, 0] = grid[: len(lead) - 1]
+        db, wb = self.check(np.broadcast_to(base, (len(lead), *base.shape)), lead, near, True)
+        met = np.where(db < self.need, wb, np.inf).min(axis=1) + eps  # (1 + delays,)
+        leave = arc_lengths(paths)[np.arange(len(paths)), apex - 1]
         for over, budget in enumerate((within, ~within)):
             if not budget.any():
                 continue
-            P, A, C = paths[budget], apex[budget], base_cost[budget]
+            P, A, C, L = paths[budget], apex[budget], base_cost[budget], leave[budget]
             zero = np.zeros((len(P), k))
-            d = self.check(P, zero, near)
+            live = L <= met[0]
+            d = np.zeros((len(P), len(near)))  # not live: surely in conflict
+            when = np.full((len(P), len(near)), -np.inf)
+            if live.any():
+                d[live], when[live] = self.check(P[live], zero[live], near, True)
+            # a wait at the apex cannot clear a conflict met before the apex (dwell_grid)
+            first = np.where(d < self.need, when, np.inf).min(axis=1)
+            at_apex = arc_lengths(P)[np.arange(len(P)), A] + 1e-9 * self._size
             short = np.maximum(self.sep - d, 0.0).sum(axis=1)
             j = int(np.argmin(short))
             if fallback is None or short[j] < fallback[0]:
@@ -542,20 +812,23 @@ class _Planner:
             limit = min(bound, options[0][0] if options else np.inf)
             cheap = np.flatnonzero(C < limit)
             if self.timing != "none" and len(cheap):
-                grid = _quadratic_grid(self.max_wait, 24)
-                if len(cheap) * len(grid) > MAX_TIMED_TENTS:  # spread a subset over the path
-                    cheap = cheap[:: int(np.ceil(len(cheap) * len(grid) / MAX_TIMED_TENTS))]
                 g = len(grid)
                 for slot in [0] + ([1] if self.timing == "waits" else []):
-                    reps = np.repeat(cheap, g)
+                    pool = cheap if slot == 0 else cheap[at_apex[cheap] <= first[cheap]]
+                    if len(pool) * g > MAX_TIMED_TENTS:  # spread a subset over the path
+                        pool = pool[:: int(np.ceil(len(pool) * g / MAX_TIMED_TENTS))]
+                    reps = np.repeat(pool, g)
+                    step = np.tile(np.arange(g), len(pool))
+                    use = C[reps] + grid[step] < limit
+                    if slot == 0:  # delayed: the base path with that delay meets no one first
+                        use &= grid[step] + L[reps] <= met[1 + step]
+                    reps, step = reps[use], step[use]
+                    if not len(reps):
+                        continue
                     dw = np.zeros((len(reps), k))
                     col = np.zeros(len(reps), dtype=int) if slot == 0 else A[reps]
-                    dw[np.arange(len(reps)), col] = np.tile(grid, len(cheap))
-                    cost = C[reps] + dw.sum(axis=1)
-                    use = cost < limit
-                    if not use.any():
-                        continue
-                    reps, dw, cost = reps[use], dw[use], cost[use]
+                    dw[np.arange(len(reps)), col] = grid[step]
+                    cost = C[reps] + grid[step]
                     ok = self.check(P[reps], dw, near).min(axis=1) >= self.need
                     if ok.any():
                         c = int(np.argmin(np.where(ok, cost, np.inf)))
@@ -569,9 +842,101 @@ class _Planner:
                 return _Choice(path, dwell, True, True, over=bool(over)), cost, fallback
         return None, np.inf, fallback
 
+    # -- lanes -----------------------------------------------------------------------------------
+    def lanes(self, i: int) -> list[np.ndarray]:
+        """Robot ``i``'s obstacle-free lane paths (:func:`lane_paths`), shortest first."""
+        if i not in self._lanes:
+            ramps = self.sep * np.array(LANE_RAMPS)
+            paths = lane_paths(self.base[i], self.lane_offset, ramps)
+            xmin, ymin, xmax, ymax = self.arena.bounds
+            keep = []
+            for p in paths:
+                inside = (p[:, 0] >= xmin) & (p[:, 0] <= xmax) & (p[:, 1] >= ymin)
+                if len(p) - 2 > self.n_wp or not np.all(inside & (p[:, 1] <= ymax)):
+                    continue
+                if interior_length(p[:-1], p[1:], self.edges).sum() <= 0.0:
+                    keep.append(p)
+            keep.sort(key=lambda p: float(polyline_lengths(p)))
+            self._lanes[i] = keep[:MAX_LANES]
+        return self._lanes[i]
+
+    def _timed(
+        self, i: int, path: np.ndarray, planned: Sequence[int], dwell: np.ndarray, full: bool
+    ):
+        """Robot ``i`` on ``path`` clear of ``planned``: (choice or None, cost).
+
+        First with ``dwell`` (``(K,)``); if that is not clear and ``full``, the best clear timing
+        of :meth:`wait_stage`.
+        """
+        near = self.near(planned, path, self.need)
+        d = self.check(path[None], dwell[None], near)[0]
+        if d.min(initial=np.inf) >= self.need:
+            cost = float(self.cost(i, polyline_lengths(path), dwell.sum()))
+            return _Choice(path, dwell, True, True), cost
+        if not full:
+            return None, np.inf
+        choice, cost, _ = self.wait_stage(i, path, near, True)
+        return choice, cost
+
+    def lane_replan(self, i: int, planned: Sequence[int], blockers: np.ndarray, best: float):
+        """Move a planned robot ``j`` it meets to a lane and robot ``i`` beside it.
+
+        For each blocker ``j`` (met head-on, nearest first, at most :data:`LANE_PARTNERS`)
+        and each lane of ``j`` (shortest first) that is clear, with ``j``'s departure delay
+        and no waits, of every other planned robot (also those planned after ``j``, so the
+        plan stays pairwise clear), robot ``i`` is planned on its shortest path and its own
+        lanes without waiting, else (beside the first such lane of ``j`` only) on its own lanes
+        with the waits of :meth:`wait_stage`. The first such
+        pair whose extra cost (``i``'s cost plus the rise of ``j``'s) is below ``best`` is
+        returned as ``(choice of i, (j, choice of j))``, ``j``'s trajectory already stored;
+        None (nothing changed) otherwise.
+        """
+        own = [self.ref[i], *self.lanes(i)]
+        if len(own) == 1 or not len(blockers):
+            return None
+        for j in (int(r) for r in blockers[:LANE_PARTNERS]):
+            old = self.chosen[j]
+            old_cost = float(self.cost(j, polyline_lengths(old.path), old.dwell.sum()))
+            others = [r for r in planned if r != j]
+            first = True  # with waits only beside the first lane of j that is clear
+            for lane in self.lanes(j):
+                dwell = np.zeros(len(lane))
+                dwell[0] = old.dwell[0]
+                cj, cost_j = self._timed(j, lane, others, dwell, False)
+                if cj is None or cost_j - old_cost >= best:
+                    continue
+                rise = cost_j - old_cost
+                state = (
+                    self.times[j][None].copy(),
+                    self.points[j][None].copy(),
+                    self.lines[j],
+                    old,
+                )
+                self.finish(j, cj)
+                found = None
+                for full in (False, True) if first else (False,):
+                    for path in own[1:] if full else own:  # waits: on its own lanes only
+                        top = best if found is None else found[0]
+                        if self.cost(i, polyline_lengths(path), 0.0) + rise >= top:
+                            continue
+                        ci, cost_i = self._timed(i, path, planned, np.zeros(len(path)), full)
+                        if ci is not None and cost_i + rise < top:
+                            found = (cost_i + rise, ci)
+                    if found is not None:
+                        return found[1], (j, cj)
+                self.times[j], self.points[j], self.lines[j], self.chosen[j] = (
+                    state[0][0],
+                    state[1][0],
+                    *state[2:],
+                )
+                self.packed[j] = _compress(*state[:2])
+                first = False
+        return None
+
     # -- storing -----------------------------------------------------------------------------
     def finish(self, i: int, choice: _Choice) -> tuple[np.ndarray, float, np.ndarray, bool]:
         """Robot ``i``'s choice as ``n_waypoints`` waypoints: path, delay, waits, over budget."""
+        self.chosen[i] = choice
         path, dwell = choice.path, choice.dwell
         keep = np.ones(len(path), dtype=bool)
         keep[1:] = np.any(path[1:] != path[:-1], axis=1)
@@ -599,6 +964,7 @@ class _Planner:
                 pos += 1
         t, p = schedule(full, dw[0], waits)
         self.times[i], self.points[i] = t, p
+        self.packed[i] = _compress(t[None], p[None])
         self.lines[i] = shapely.linestrings(full)
         return full, float(dw[0]), waits, over or choice.over
 
@@ -616,6 +982,7 @@ def prioritized_plan(
     max_wait: float | None = None,
     max_restarts: int = 20,
     detour_cost: float = 2.0,
+    lanes: bool = True,
     rng: np.random.Generator | None = None,
 ) -> Plan:
     """Plan robots one at a time, each clear of those planned before it (see the module doc).
@@ -640,6 +1007,15 @@ def prioritized_plan(
         A robot's candidates are ranked by ``waits + detour_cost * extra length`` (extra over
         its shortest path), ``>= 0``: 1 is the earliest arrival; larger values prefer waiting
         (less length, later arrivals).
+    lanes : bool, default True
+        Keep right: when a robot's best candidate costs more than :data:`LANE_TRIGGER`
+        separations (a long wait or detour, as in a head-on meeting in a narrow aisle), a
+        planned robot it meets head-on may move to a *lane* (:func:`lane_paths`: its path shifted
+        right by just over ``min_separation / 2``, obstacle-free, ramps of
+        :data:`LANE_RAMPS` separations) if it stays clear of every other planned robot, and
+        the robot is planned beside it (on its shortest path or its own lane). Used when the
+        two together cost less (waits plus ``detour_cost`` times extra length) than the best
+        candidate. False: plain prioritized planning.
     rng : numpy.random.Generator, optional
         Only for ``order="random"``.
 
@@ -683,10 +1059,14 @@ def prioritized_plan(
         raise ValueError(f"detour_cost must be a number >= 0, got {detour_cost!r}")
     if not (math.isfinite(detour_cost) and detour_cost >= 0):
         raise ValueError(f"detour_cost must be finite and >= 0, got {detour_cost!r}")
+    if not isinstance(lanes, (bool, np.bool_)):
+        raise ValueError(f"lanes must be True or False, got {lanes!r}")
     if rng is not None and not isinstance(rng, np.random.Generator):
         raise ValueError(f"rng must be a numpy.random.Generator or None, got {type(rng).__name__}")
     n = arena.n_robots
-    planner = _Planner(arena, int(n_waypoints), timing, float(max_wait), float(detour_cost))
+    planner = _Planner(
+        arena, int(n_waypoints), timing, float(max_wait), float(detour_cost), bool(lanes)
+    )
     if order is None:
         seq = [int(r) for r in _default_order(planner)]
     elif isinstance(order, str):
@@ -709,12 +1089,17 @@ def _run(planner: _Planner, seq: list[int], max_restarts: int) -> Plan:
     waits = np.zeros((n, n_wp))
     over: dict[int, bool] = {}
     alts: dict[int, tuple] = {}
-    restarts, start, moves = 0, 0, set()
+    restarts, start, moves, lanes = 0, 0, set(), 0
     while True:
         failed = None
         for pos in range(start, n):
             i = seq[pos]
-            choice, alt = planner.plan_robot(i, seq[:pos])
+            choice, alt, moved = planner.plan_robot(i, seq[:pos])
+            if moved is not None:  # a planned robot moved to a lane (clear of all planned)
+                j, cj = moved
+                paths[j], delays[j], waits[j], over[j] = planner.finish(j, cj)
+                alts.pop(j, None)
+                lanes += 1
             if not choice.clear and choice.blocker >= 0 and restarts < max_restarts:
                 target = seq.index(choice.blocker)
                 if target < pos and (i, choice.blocker) not in moves:
@@ -734,9 +1119,11 @@ def _run(planner: _Planner, seq: list[int], max_restarts: int) -> Plan:
     alternatives = []
     for i, alt in sorted(alts.items()):
         state = (planner.times[i].copy(), planner.points[i].copy(), planner.lines[i])
+        kept = (planner.packed[i], planner.chosen[i])
         full, d0, w, _ = planner.finish(i, alt)
         alternatives.append((i, full, d0, w))
         planner.times[i], planner.points[i], planner.lines[i] = state
+        planner.packed[i], planner.chosen[i] = kept
     conflicts, inside = check_plan(planner.arena, paths, delays, waits)
     return Plan(
         paths=paths,
@@ -749,6 +1136,7 @@ def _run(planner: _Planner, seq: list[int], max_restarts: int) -> Plan:
         over_corners=tuple(sorted(i for i, o in over.items() if o)),
         restarts=restarts,
         alternatives=tuple(alternatives),
+        lanes=lanes,
     )
 
 
@@ -809,8 +1197,15 @@ class PrioritizedSampling(Sampling):
         In ``[0, 1]``; ``fraction_exact + fraction_variants <= 1``.
     robots_changed : int, default 2
         Robots perturbed per perturbed individual, ``>= 1`` (at most all robots).
-    order, max_restarts, detour_cost
+    order, max_restarts, detour_cost, lanes
         Passed to :func:`prioritized_plan` (``order`` a permutation or None).
+    keep_free : bool, default False
+        A perturbed robot whose polyline enters an (inflated) obstacle gets its waypoint noise
+        halved, up to :data:`FREE_TRIES` tries, then keeps the plan's path (its timing noise
+        stays). Shortest paths touch the obstacles, so without this almost every perturbed
+        individual is infeasible (case2_four, 40 individuals: 4 feasible, with it 40); off by
+        default because AMOABC's ``solve`` results did not improve with it (case1, case2_three,
+        case2_four, case3, crossing10, ring_swap6: equal gaps and makespans within 0.01 %).
 
     Raises
     ------
@@ -838,8 +1233,16 @@ class PrioritizedSampling(Sampling):
         order: Sequence[int] | None = None,
         max_restarts: int = 20,
         detour_cost: float = 2.0,
+        lanes: bool = True,
+        keep_free: bool = False,
     ) -> None:
         super().__init__()
+        if not isinstance(keep_free, (bool, np.bool_)):
+            raise ValueError(f"keep_free must be True or False, got {keep_free!r}")
+        self.keep_free = bool(keep_free)
+        if not isinstance(lanes, (bool, np.bool_)):
+            raise ValueError(f"lanes must be True or False, got {lanes!r}")
+        self.lanes = bool(lanes)
         if isinstance(sigma, bool) or not isinstance(sigma, (int, float, np.number)):
             raise ValueError(f"sigma must be a finite number >= 0, got {sigma!r}")
         if not (math.isfinite(sigma) and sigma >= 0):
@@ -878,7 +1281,16 @@ class PrioritizedSampling(Sampling):
         arena, n_wp = problem.arena, int(problem.n_waypoints)
         timing = getattr(problem, "timing", "none")
         max_wait = getattr(problem, "max_wait", None)
-        key = (arena, n_wp, timing, max_wait, self.order, self.max_restarts, self.detour_cost)
+        key = (
+            arena,
+            n_wp,
+            timing,
+            max_wait,
+            self.order,
+            self.max_restarts,
+            self.detour_cost,
+            self.lanes,
+        )
         return _cached_plan(
             key,
             lambda: prioritized_plan(
@@ -889,6 +1301,7 @@ class PrioritizedSampling(Sampling):
                 max_wait=max_wait,
                 max_restarts=self.max_restarts,
                 detour_cost=self.detour_cost,
+                lanes=self.lanes,
             ),
         )
 
@@ -930,11 +1343,32 @@ class PrioritizedSampling(Sampling):
             pick = np.argsort(rng.random((n_pert, n_rob)), axis=1)[:, :k]
             mask = np.zeros((n_pert, n_rob), dtype=bool)
             np.put_along_axis(mask, pick, True, axis=1)
-            inner = paths[rest, :, 1:-1]
-            inner += mask[..., None, None] * rng.normal(0.0, scale, size=inner.shape)
-            np.clip(inner[..., 0], xmin, xmax, out=inner[..., 0])
-            np.clip(inner[..., 1], ymin, ymax, out=inner[..., 1])
-            paths[rest, :, 1:-1] = inner
+            noise = mask[..., None, None] * rng.normal(0.0, scale, size=paths[rest, :, 1:-1].shape)
+            base = paths[rest].copy()
+            todo = mask.copy()
+            for _ in range(FREE_TRIES if self.keep_free else 1):
+                trial = base.copy()
+                trial[..., 1:-1, :] += noise
+                np.clip(trial[..., 0], xmin, xmax, out=trial[..., 0])
+                np.clip(trial[..., 1], ymin, ymax, out=trial[..., 1])
+                paths[rest] = np.where(todo[..., None, None], trial, paths[rest])
+                if not self.keep_free:
+                    break
+                # robots now inside an obstacle: noise halved, finally the plan's path
+                seg = paths[rest][todo]
+                inside = (
+                    interior_length(
+                        seg[:, :-1].reshape(-1, 2), seg[:, 1:].reshape(-1, 2), problem.arena.edges
+                    )
+                    .reshape(len(seg), -1)
+                    .sum(axis=1)
+                )
+                bad = np.zeros_like(todo)
+                bad[todo] = inside > 0
+                if not bad.any():
+                    break
+                paths[rest] = np.where(bad[..., None, None], base, paths[rest])
+                todo, noise = bad, 0.5 * noise
             top = float(getattr(problem, "max_wait", np.inf))
             if timing != "none":
                 delays[rest] += mask * rng.normal(0.0, scale, size=(n_pert, n_rob))

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 import shapely
+import shapely.ops
 from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.optimize import minimize
 
@@ -10,12 +11,12 @@ import problems.prioritized as prio
 from problems import Arena, MultiRobotPathProblem, load_arena
 from problems.generators import ring_swap
 from problems.geometry import min_sync_distance
-from problems.prioritized import PrioritizedSampling, prioritized_plan, tent_paths
-from problems.trajectory import polyline_lengths
+from problems.prioritized import PrioritizedSampling, lane_paths, prioritized_plan, tent_paths
+from problems.trajectory import polyline_lengths, positions_at
 
 
 def aisle_swap():
-    """Two robots swap through one aisle too narrow to pass (they must yield at an end)."""
+    """Two robots swap through one aisle: they pass only if neither keeps to the centre line."""
     walls = [[(2, 0), (10, 0), (10, 1), (2, 1)], [(2, 2), (10, 2), (10, 3), (2, 3)]]
     return Arena(
         bounds=(0, 0, 12, 3),
@@ -69,12 +70,28 @@ def trap():
     )
 
 
+def narrow_aisle(length=10.0):
+    """Two robots swap head-on through one aisle just over two separations wide (no exits)."""
+    r = 0.25
+    width = 4 * r * 1.01  # two separations and 1 %
+    y0, y1 = 1.5 - width / 2, 1.5 + width / 2
+    walls = [[(2, 0), (2 + length, 0), (2 + length, y0), (2, y0)]]
+    walls.append([(2, y1), (2 + length, y1), (2 + length, 3), (2, 3)])
+    return Arena(
+        bounds=(0, 0, 4 + length, 3),
+        obstacles=walls,
+        robots=[((0.5, 1.5), (3.5 + length, 1.5)), ((3.5 + length, 1.5), (0.5, 1.5))],
+        robot_radius=r,
+    )
+
+
 ARENAS = {
     "aisle_swap": aisle_swap,
     "crossing": crossing,
     "ring6": lambda: ring_swap(6),
     "rooms": rooms,
     "crossing10": lambda: load_arena("crossing10"),
+    "narrow_aisle": narrow_aisle,
 }
 N_WP = 6
 
@@ -147,13 +164,91 @@ def test_plan_encodes_to_a_feasible_timed_problem(planned):
     assert plan.length >= problem.reference_lengths().sum() - 1e-9
 
 
-def test_aisle_swap_needs_a_detour_and_a_wait():
+def test_aisle_swap_without_lanes_needs_a_detour_and_a_wait():
     arena = aisle_swap()
-    plan = prioritized_plan(arena, N_WP)
+    plan = prioritized_plan(arena, N_WP, lanes=False)
     reference = MultiRobotPathProblem(arena, N_WP).reference_lengths()
     assert plan.feasible
     assert np.any(polyline_lengths(plan.paths) > reference + 1e-6)  # someone steps aside
     assert plan.delays.sum() + plan.waits.sum() > 0  # and someone waits
+
+
+def test_head_on_swap_in_a_narrow_aisle_keeps_right():
+    arena = narrow_aisle()
+    plan = prioritized_plan(arena, N_WP)
+    assert plan.feasible and plan.lanes >= 1
+    dwell = np.concatenate([plan.delays, plan.waits.ravel()])
+    assert dwell.max() <= 0.1 * arena.min_separation  # nobody waits for the other to pass
+    assert sampled_min_distance(plan) >= arena.min_separation  # independent dense check
+    core = arena.blocked.buffer(-1e-7)
+    assert np.all(shapely.length(shapely.intersection(shapely.linestrings(plan.paths), core)) == 0)
+    # in the aisle they are side by side, each right of its direction of travel
+    times, points = prio.schedule(plan.paths, plan.delays, plan.waits)
+    t = np.linspace(0.0, plan.makespan, 2001)
+    pos = positions_at(times, points, t)
+    inside = np.all((pos[..., 0] > 2) & (pos[..., 0] < 12), axis=0)
+    assert inside.any()
+    assert np.all(pos[0, inside, 1] < 1.5) and np.all(pos[1, inside, 1] > 1.5)
+    extra = plan.length / MultiRobotPathProblem(arena, N_WP).reference_lengths().sum() - 1
+    assert extra < 0.01
+
+
+def test_without_lanes_one_robot_waits_for_the_other():
+    arena = narrow_aisle()
+    plan = prioritized_plan(arena, N_WP, lanes=False)
+    assert plan.feasible and plan.lanes == 0
+    # one robot lets the other through the whole 10-long aisle first
+    assert plan.delays.sum() + plan.waits.sum() > 5.0
+    assert plan.makespan > prioritized_plan(arena, N_WP).makespan + 5.0
+
+
+def test_lanes_do_not_change_a_plan_that_needs_no_waiting():
+    arena = crossing()
+    a = prioritized_plan(arena, N_WP, timing="none")
+    b = prioritized_plan(arena, N_WP, timing="none", lanes=False)
+    assert a.lanes == 0 and np.array_equal(a.paths, b.paths)
+
+
+def test_lane_paths_shift_right_and_keep_the_ends():
+    base = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]])
+    lanes = lane_paths(base, 0.3, [1.0])
+    assert len(lanes) == 3  # whole path, and each long segment alone
+    for lane in lanes:
+        assert np.allclose(lane[0], base[0]) and np.allclose(lane[-1], base[-1])
+        assert polyline_lengths(lane) > polyline_lengths(base) - 1e-12
+    whole = shapely.LineString(lanes[0])
+    # right of eastward travel is -y, right of northward travel is +x
+    assert whole.distance(shapely.Point(5.0, -0.3)) < 1e-9
+    assert whole.distance(shapely.Point(10.3, 5.0)) < 1e-9
+    back = lane_paths(base[::-1], 0.3, [1.0])[0]  # the same path driven back keeps its right
+    assert shapely.LineString(back).distance(shapely.Point(5.0, 0.3)) < 1e-9
+    middle = [
+        shapely.ops.substring(g, 2.0, g.length - 2.0) for g in (whole, shapely.LineString(back))
+    ]
+    assert middle[0].distance(middle[1]) == pytest.approx(0.6, abs=1e-9)  # they pass 2 x 0.3 apart
+
+
+def test_fast_checks_match_the_plain_exact_kernel():
+    rng = np.random.default_rng(7)
+    n, k = 40, 8
+    paths = rng.uniform(0, 10, size=(n, k, 2))
+    paths[:, 3] = 0.5 * (paths[:, 2] + paths[:, 4])  # a point passed straight through
+    dwell = np.where(rng.random((n, k)) < 0.3, rng.uniform(0, 3, (n, k)), 0.0)
+    times, points = prio.schedule(paths, dwell[:, 0], dwell[:, 1:-1])
+    t_c, p_c = prio._compress(times, points)
+    assert t_c.shape[1] < times.shape[1]
+    grid = np.linspace(0.0, times[:, -1].max() + 1.0, 997)
+    assert np.allclose(positions_at(t_c, p_c, grid), positions_at(times, points, grid), atol=1e-9)
+    cand, near = slice(0, 25), slice(25, n)
+    reach = 1.5
+    d, _ = prio._distances(times[cand], points[cand], t_c[near], p_c[near], reach)
+    legs = prio.Legs(times, points)
+    ra, rb = np.repeat(np.arange(25), n - 25), np.tile(np.arange(25, n), 25)
+    exact = prio.pair_closest(legs, ra, rb)[0].reshape(25, n - 25)
+    close = exact < reach
+    assert close.any() and (~close).any()
+    assert np.allclose(d[close], exact[close], rtol=0, atol=1e-9)  # exact within reach
+    assert np.all(d[~close] >= reach)  # beyond it: exact or skipped (inf)
 
 
 @pytest.mark.parametrize("timing", ["none", "departure"])
@@ -205,6 +300,7 @@ def test_tent_paths_keep_length_and_fixed_size():
         ({"max_wait": -1.0}, "max_wait"),
         ({"max_restarts": -1}, "max_restarts"),
         ({"detour_cost": float("nan")}, "detour_cost"),
+        ({"lanes": "yes"}, "lanes"),
         ({"rng": 3}, "rng"),
     ],
 )
@@ -237,6 +333,20 @@ def test_population_holds_the_plan_and_small_perturbations(timed_problem):
     assert np.all((x >= timed_problem.xl) & (x <= timed_problem.xu))
     g = timed_problem.evaluate(x, return_as_dictionary=True)["G"]
     assert np.all(g[:3] <= 0)
+
+
+def test_keep_free_keeps_perturbed_paths_out_of_obstacles():
+    arena = load_arena("case2_three")
+    problem = MultiRobotPathProblem(arena, 8, ("length", "makespan"))
+    lines = {}
+    for keep_free in (False, True):
+        sampling = PrioritizedSampling(robots_changed=1, keep_free=keep_free)
+        x = sampling.do(problem, 30, random_state=np.random.default_rng(3)).get("X")
+        lines[keep_free] = shapely.linestrings(problem.decode(x))
+    core = arena.blocked.buffer(-1e-7)
+    inside = {k: shapely.length(shapely.intersection(v, core)) for k, v in lines.items()}
+    assert np.any(inside[False] > 1e-9)  # plain noise enters the obstacles the paths touch
+    assert np.all(inside[True] <= 1e-9)
 
 
 def test_same_seed_same_population_and_no_replanning(timed_problem, monkeypatch):
@@ -288,6 +398,8 @@ def test_nsga2_runs_from_the_plan(timed_problem):
         ({"fraction_exact": 0.6, "fraction_variants": 0.6}, "fraction_exact"),
         ({"robots_changed": 0}, "robots_changed"),
         ({"order": "random"}, "order"),
+        ({"lanes": 1}, "lanes"),
+        ({"keep_free": "no"}, "keep_free"),
     ],
 )
 def test_bad_sampling_arguments_name_the_parameter(kwargs, name):
