@@ -2,7 +2,7 @@
 A crowded warehouse: waiting against detouring
 ==============================================
 
-Eight robots cross a warehouse: six go from one dock to the other but to a different aisle, two
+Twelve robots cross a warehouse: ten go from one dock to the other but to a different aisle, two
 go up and down the cross-aisles. Alone, every robot would take its exact shortest path; together
 they meet at the aisle crossings. In the timed model (``timing="waits"``) a robot may leave later
 or stop at a waypoint, so it can *yield* instead of detouring, and the objectives ``length`` and
@@ -38,7 +38,7 @@ from problems.generators import warehouse
 from problems.geometry import close_pairs
 from pymoo_abc import AMOABC
 
-arena = warehouse(8, pattern="cross", robot_radius=0.2)
+arena = warehouse(12, pattern="cross", robot_radius=0.2)
 alone = [shortest_path(arena, i)[1] for i in range(arena.n_robots)]
 problem = MultiRobotPathProblem(
     arena, n_waypoints=6, objectives=("length", "makespan"), timing="waits"
@@ -90,9 +90,10 @@ plt.show()
 # %%
 # Robots waiting and yielding
 # ---------------------------
-# The animation follows the timed trajectories of the front's fastest solution: a robot that
-# waits stands still at its start or at a waypoint while another one passes.
-times, points = problem.trajectories(X[-1])
+# The animation follows the timed trajectories of the front's shortest solution, the one that
+# waits most: a robot that waits stands still at its start or at a waypoint while another one
+# passes.
+times, points = problem.trajectories(X[0])
 gif = animate(arena, list(points[0]), Path(tempfile.mkdtemp()) / "warehouse.gif",
               times=list(times[0]), fps=8, n_frames=48, dpi=60)
 print(f"wrote {gif.name}")

@@ -1176,7 +1176,11 @@ class PrioritizedSampling(Sampling):
 
     Population of ``N``:
 
-    * ``max(1, round(fraction_exact * N))`` exact copies of the plan;
+    * ``max(1, round(fraction_exact * N))`` exact copies of the plan; in a timed model the first
+      is followed by one plan per value of ``trade_offs`` (the same planner with another
+      ``detour_cost``: high values prefer waits, so robots take shorter paths and arrive later),
+      when collision-free and different from the plan, so the population spans a front of
+      length against time from the start;
     * ``round(fraction_variants * N)`` *variants* (when the plan has alternatives): robots
       that detoured take their best clear wait instead, and robots that waited their best
       clear detour, each robot with probability 1/2 (the first variant swaps them all); they
@@ -1199,6 +1203,10 @@ class PrioritizedSampling(Sampling):
         Robots perturbed per perturbed individual, ``>= 1`` (at most all robots).
     order, max_restarts, detour_cost, lanes
         Passed to :func:`prioritized_plan` (``order`` a permutation or None).
+    trade_offs : sequence of float, default (1.0, 8.0, 32.0)
+        ``detour_cost`` of the extra plans in a timed model (each one more planning run);
+        ``()`` for none. Higher costs trade time for length: on crossing10 the costs 2, 8 and
+        32 give (length, makespan) (166.09, 17.61), (164.83, 21.20) and (163.82, 23.08).
     keep_free : bool, default False
         A perturbed robot whose polyline enters an (inflated) obstacle gets its waypoint noise
         halved, up to :data:`FREE_TRIES` tries, then keeps the plan's path (its timing noise
@@ -1235,8 +1243,19 @@ class PrioritizedSampling(Sampling):
         detour_cost: float = 2.0,
         lanes: bool = True,
         keep_free: bool = False,
+        trade_offs: Sequence[float] = (1.0, 8.0, 32.0),
     ) -> None:
         super().__init__()
+        try:
+            costs = tuple(float(c) for c in trade_offs)
+        except (TypeError, ValueError):
+            msg = f"trade_offs must be a sequence of numbers, got {trade_offs!r}"
+            raise ValueError(msg) from None
+        if any(isinstance(c, bool) for c in trade_offs) or not all(
+            math.isfinite(c) and c >= 0 for c in costs
+        ):
+            raise ValueError(f"trade_offs must be finite numbers >= 0, got {trade_offs!r}")
+        self.trade_offs = costs
         if not isinstance(keep_free, (bool, np.bool_)):
             raise ValueError(f"keep_free must be True or False, got {keep_free!r}")
         self.keep_free = bool(keep_free)
@@ -1266,18 +1285,21 @@ class PrioritizedSampling(Sampling):
         self.max_restarts = max_restarts
         self.detour_cost = detour_cost
 
-    def plan(self, problem: Any) -> Plan:
+    def plan(self, problem: Any, detour_cost: float | None = None) -> Plan:
         """The (cached) prioritized plan for ``problem``.
 
         Parameters
         ----------
         problem : object
             Exposes ``arena``, ``n_waypoints``, ``timing`` and ``max_wait``.
+        detour_cost : float, optional
+            Instead of the sampling's own ``detour_cost``.
 
         Returns
         -------
         Plan
         """
+        cost = self.detour_cost if detour_cost is None else detour_cost
         arena, n_wp = problem.arena, int(problem.n_waypoints)
         timing = getattr(problem, "timing", "none")
         max_wait = getattr(problem, "max_wait", None)
@@ -1288,7 +1310,7 @@ class PrioritizedSampling(Sampling):
             max_wait,
             self.order,
             self.max_restarts,
-            self.detour_cost,
+            cost,
             self.lanes,
         )
         return _cached_plan(
@@ -1300,10 +1322,23 @@ class PrioritizedSampling(Sampling):
                 order=self.order,
                 max_wait=max_wait,
                 max_restarts=self.max_restarts,
-                detour_cost=self.detour_cost,
+                detour_cost=cost,
                 lanes=self.lanes,
             ),
         )
+
+    def trade_off_plans(self, problem: Any) -> list[Plan]:
+        """Collision-free plans at the ``trade_offs`` detour costs that differ from the plan."""
+        if getattr(problem, "timing", "none") == "none" or not self.trade_offs:
+            return []
+        main = self.plan(problem)
+        out: list[Plan] = []
+        for cost in self.trade_offs:
+            other = self.plan(problem, cost)
+            seen = [main, *out]
+            if other.feasible and not any(_same_plan(other, p) for p in seen):
+                out.append(other)
+        return out
 
     def _do(
         self,
@@ -1321,7 +1356,10 @@ class PrioritizedSampling(Sampling):
         paths = np.repeat(plan.paths[None], n, axis=0)
         delays = np.repeat(plan.delays[None], n, axis=0)
         waits = np.repeat(plan.waits[None], n, axis=0)
-        n_exact = min(n, max(1, round(self.fraction_exact * n)))
+        others = self.trade_off_plans(problem)[: n - 1]
+        n_exact = min(n, max(1 + len(others), round(self.fraction_exact * n)))
+        for j, other in enumerate(others):
+            paths[1 + j], delays[1 + j], waits[1 + j] = other.paths, other.delays, other.waits
         n_var = min(n - n_exact, round(self.fraction_variants * n)) if plan.alternatives else 0
         if n_var:
             robots = np.array([a[0] for a in plan.alternatives])
@@ -1384,3 +1422,12 @@ class PrioritizedSampling(Sampling):
         else:
             x = problem.encode(paths, delays, waits)
         return np.asarray(x, dtype=float)
+
+
+def _same_plan(a: Plan, b: Plan) -> bool:
+    """Whether two plans give the same paths, delays and waits."""
+    return (
+        np.array_equal(a.paths, b.paths)
+        and np.array_equal(a.delays, b.delays)
+        and np.array_equal(a.waits, b.waits)
+    )

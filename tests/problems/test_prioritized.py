@@ -315,13 +315,34 @@ def test_bad_plan_arguments_name_the_parameter(kwargs, name):
 
 
 # --- sampling -----------------------------------------------------------------------------------
+def test_trade_off_plans_follow_the_plan_and_span_length_against_time():
+    """crossing10: plans at higher detour costs are shorter and slower, and all collision-free."""
+    problem = MultiRobotPathProblem(
+        load_arena("crossing10"), 8, ("length", "makespan"), timing="waits"
+    )
+    sampling = PrioritizedSampling(trade_offs=(8.0, 32.0))
+    x = sampling.do(problem, 20, random_state=np.random.default_rng(0)).get("X")
+    F, G = problem.evaluate(x[:3], return_values_of=["F", "G"])
+    assert np.all(G <= 0)
+    assert F[0, 0] > F[1, 0] > F[2, 0]  # shorter ...
+    assert F[0, 1] < F[1, 1] < F[2, 1]  # ... and slower
+    untimed = MultiRobotPathProblem(load_arena("crossing10"), 8)
+    assert sampling.trade_off_plans(untimed) == []  # without waits there is nothing to trade
+    with pytest.raises(ValueError, match="trade_offs"):
+        PrioritizedSampling(trade_offs=(-1.0,))
+    with pytest.raises(ValueError, match="trade_offs"):
+        PrioritizedSampling(trade_offs="abc")
+
+
 @pytest.fixture(scope="module")
 def timed_problem():
     return MultiRobotPathProblem(rooms(), 4, ("length", "makespan"), timing="waits")
 
 
 def test_population_holds_the_plan_and_small_perturbations(timed_problem):
-    sampling = PrioritizedSampling(fraction_exact=0.1, fraction_variants=0.1, robots_changed=1)
+    sampling = PrioritizedSampling(
+        fraction_exact=0.1, fraction_variants=0.1, robots_changed=1, trade_offs=()
+    )
     x = sampling.do(timed_problem, 30, random_state=np.random.default_rng(0)).get("X")
     plan = sampling.plan(timed_problem)
     exact = timed_problem.encode(plan.paths, plan.delays[None], plan.waits[None])[0]
