@@ -4,7 +4,8 @@ Crowded arenas: prioritized planning alone, and AMOABC and NSGA-II started from 
 
 For every instance (the crowded catalogue and ``crossing10`` by default) and three methods:
 
-* ``pp``: :class:`problems.PrioritizedSampling`'s plan alone (the first individual it samples);
+* ``pp``: :class:`problems.PrioritizedSampling`'s plans alone: the plan and, in the timed
+  model, its trade-off plans (other weights of detour against wait);
 * ``amoabc`` and ``nsga2``: ``pymoo-abc solve``'s set-up (the arena's own objectives and
   timing, default waypoints, :data:`~pymoo_abc.cli.solve.DEFAULT_N_EVAL` evaluations), both
   started from that same sampling.
@@ -76,10 +77,15 @@ def run_one(instance: str, method: str, n_eval: int, seed: int) -> dict:
     task = Task(instance, algo_name, seed, n_eval, None, None, None, checkpoints=0)
     problem, seen, algorithm, spec, penalised = build(task)
     sampling = spec.sampling()
-    rng = np.random.default_rng(seed)
-    plan = sampling._do(problem, 1, random_state=rng)[:1]
+    plans = [sampling.plan(problem), *sampling.trade_off_plans(problem)]
+    timed = problem.timing != "none"
+    X_plans = np.vstack(
+        [problem.encode(p.paths[None], *((p.delays[None], p.waits[None]) if timed else ()))
+         for p in plans]
+    )  # fmt: skip
+    plan = X_plans[:1]
     if method == "pp":
-        X = plan
+        X = X_plans
     else:
         res = minimize(seen, algorithm, ("n_eval", n_eval), seed=seed, copy_algorithm=False)
         parts = [p.get("X") for p in (res.opt, res.pop) if p is not None and len(p)]
@@ -141,8 +147,9 @@ def main(argv: list[str] | None = None) -> None:
             row = json.loads(proc.stdout.strip().splitlines()[-1])
             gap = f"{row['gap']:.2f}" if row["feasible"] else "-"
             ratio = f"{row['makespan_ratio']:.3f}" if row["feasible"] else "-"
+            solved = "yes" if row["feasible"] else "NO"
             print(
-                f"{name:<18} {row['robots']:>6} {method:<7} {'yes' if row['feasible'] else 'NO':>6} "
+                f"{name:<18} {row['robots']:>6} {method:<7} {solved:>6} "
                 f"{row['seconds']:7.1f} {row['peak_mb']:6.0f} {gap:>7} {ratio:>6}  "
                 f"{_improvement(row)}",
                 flush=True,

@@ -27,6 +27,7 @@ from problems.trajectory import polyline_lengths
 
 from .errors import CliError
 from .fronts import evaluate_original, feasible_front
+from .store import atomic_write_text
 
 DEFAULT_ALGORITHM = "amoabc"
 DEFAULT_N_EVAL = 3000
@@ -298,7 +299,7 @@ def solve(
             print(f"  ... and {len(notes) - MAX_CONFLICTS_SHOWN} more", file=stream)
     if jpath is not None:
         doc = _document(name, algorithm, seed, used, problem, sampling, ref, seconds, sol)
-        jpath.write_text(json.dumps(doc, indent=1) + "\n")
+        atomic_write_text(jpath, json.dumps(doc, indent=1) + "\n")  # never a torn file
     if ppath is not None or gpath is not None:
         _figures(problem, name, sol, ppath, gpath)
     written = [str(p) for p in (jpath, ppath, gpath) if p is not None]
