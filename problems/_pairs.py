@@ -24,6 +24,8 @@ Broad phase (:func:`candidate_pairs`)
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 _ONE = np.uint64(1)
@@ -68,23 +70,31 @@ class Legs:
         self.key_b = self.key_a | _ONE
 
 
-def pair_closest(legs: Legs, ra: np.ndarray, rb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Minimum distance and its time for trajectory pairs ``(ra[j], rb[j])``.
+def pair_closest(
+    legs: Legs, ra: np.ndarray, rb: np.ndarray, with_time: bool = True
+) -> tuple[np.ndarray, np.ndarray | None]:
+    """Minimum distance and (``with_time``) its time for trajectory pairs ``(ra[j], rb[j])``.
 
     Returns
     -------
-    d, t : ndarray, shape (len(ra),)
+    d : ndarray, shape (len(ra),)
+    t : ndarray, shape (len(ra),), or None without ``with_time``
     """
     d = np.empty(len(ra))
-    t = np.empty(len(ra))
+    t = np.empty(len(ra)) if with_time else None
     per = max(1, _DBLOCK // (2 * legs.m))
     for r0 in range(0, len(ra), per):  # blocks of pairs: cache-sized temporaries
         sl = slice(r0, r0 + per)
-        d[sl], t[sl] = _block_closest(legs, ra[sl], rb[sl])
+        dd, tt = _block_closest(legs, ra[sl], rb[sl], with_time)
+        d[sl] = dd
+        if t is not None:
+            t[sl] = tt
     return np.sqrt(d), t
 
 
-def _block_closest(legs: Legs, ra: np.ndarray, rb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _block_closest(
+    legs: Legs, ra: np.ndarray, rb: np.ndarray, with_time: bool
+) -> tuple[np.ndarray, np.ndarray | None]:
     m = legs.m
     width = 2 * m
     key = np.empty((len(ra), width), dtype=np.uint64)
@@ -118,10 +128,21 @@ def _block_closest(legs: Legs, ra: np.ndarray, rb: np.ndarray) -> tuple[np.ndarr
     u += e0
     d = u.real * u.real
     d += u.imag * u.imag
+    if not with_time:
+        return d.min(axis=1), None
     j = d.argmin(axis=1)
     rows = np.arange(len(ra))
     t0, t1 = tau[rows, j], tau[rows, j + 1]
     return d[rows, j], t0 + s[rows, j] * (t1 - t0)
+
+
+@functools.lru_cache(maxsize=16)
+def _triu(n_rob: int) -> tuple[np.ndarray, np.ndarray]:
+    """``np.triu_indices(n_rob, 1)``, cached and read-only."""
+    ia, ib = np.triu_indices(n_rob, 1)
+    ia.flags.writeable = False
+    ib.flags.writeable = False
+    return ia, ib
 
 
 def window_boxes(
@@ -169,7 +190,7 @@ def candidate_pairs(
     if n_rob < 2 or b == 0:
         return np.zeros(0, np.int64), np.zeros(0, np.int64)
     if n_rob * (n_rob - 1) // 2 <= ALL_PAIRS_UP_TO:  # a handful of robots: all pairs is cheaper
-        ia, ib = np.triu_indices(n_rob, 1)
+        ia, ib = _triu(n_rob)
         base = (np.arange(n_ind) * n_rob)[:, None]
         return (base + ia).ravel(), (base + ib).ravel()
     horizon = float(times[:, -1].max())

@@ -214,13 +214,22 @@ def close_pairs(
     sep = float(min_separation)
     if not np.isfinite(sep) or sep < 0:
         raise ValueError(f"min_separation must be finite and >= 0, got {min_separation!r}")
-    n, n_rob = np.shape(paths)[:2] if np.ndim(paths) == 4 else (0, 0)
+    return _close(paths, sep, times, with_time=True)
+
+
+def _close(paths, sep: float, times, with_time: bool) -> ClosePairs:
+    """:func:`close_pairs` (the times as NaN without ``with_time``)."""
+    n_rob = np.shape(paths)[1] if np.ndim(paths) == 4 else 0
     t, x = _flat(paths, times)
     ra, rb = candidate_pairs(t, x, max(n_rob, 1), sep) if sep > 0 else (np.zeros(0, int),) * 2
-    d, tm = pair_closest(Legs(t, x), ra, rb) if len(ra) else (np.zeros(0), np.zeros(0))
+    if len(ra):
+        d, tm = pair_closest(Legs(t, x), ra, rb, with_time)
+    else:
+        d, tm = np.zeros(0), np.zeros(0)
     close = d < sep
     ra, rb = ra[close], rb[close]
-    return ClosePairs(ra // n_rob, ra % n_rob, rb % n_rob, d[close], tm[close])
+    tm = tm[close] if tm is not None else np.full(len(ra), np.nan)
+    return ClosePairs(ra // n_rob, ra % n_rob, rb % n_rob, d[close], tm)
 
 
 def separation_shortfall(
@@ -251,7 +260,10 @@ def separation_shortfall(
     array([[0.5, 0.5, 0. ]])
     """
     n, n_rob = np.shape(paths)[:2] if np.ndim(paths) == 4 else (0, 0)
-    pairs = close_pairs(paths, min_separation, times)
+    sep = float(min_separation)
+    if not np.isfinite(sep) or sep < 0:
+        raise ValueError(f"min_separation must be finite and >= 0, got {min_separation!r}")
+    pairs = _close(paths, sep, times, with_time=False)
     out = np.zeros(n * n_rob)
     gap = float(min_separation) - pairs.distance
     np.add.at(out, pairs.individual * n_rob + pairs.a, gap)
