@@ -32,6 +32,8 @@ import time
 
 import numpy as np
 
+from problems.trajectory import polyline_lengths
+
 DEFAULT_INSTANCES = (
     "crossing10",
     "ring_swap6",
@@ -51,7 +53,7 @@ def _front_figures(problem, X: np.ndarray) -> dict:
     F, CV = evaluate_original(problem, X)
     ok = CV <= 0
     times, points = problem.trajectories(X)
-    length = np.linalg.norm(np.diff(problem.decode(X), axis=2), axis=-1).sum(axis=(1, 2))
+    length = polyline_lengths(problem.decode(X)).sum(axis=1)
     makespan = times[..., -1].max(axis=1)
     out = {
         "feasible": bool(ok.any()),

@@ -91,27 +91,21 @@ def _box_pairs(seg: _Segments, box: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     # segment's candidates on that axis are one contiguous run of that order (low side within
     # [segment low - widest ring, segment high]); each segment takes the axis with the shorter
     # run, so rings far from a segment cost nothing
-    lows, highs = (seg.lo_x, seg.lo_y), (seg.hi_x, seg.hi_y)
-    best = None
-    for k in (0, 1):
+    runs = []
+    for k, (low, high) in enumerate(((seg.lo_x, seg.hi_x), (seg.lo_y, seg.hi_y))):
         order = np.argsort(box[:, k], kind="stable")
         key = box[order, k]
         widest = float((box[:, k + 2] - box[:, k]).max())
-        start = np.searchsorted(key, lows[k] - widest, side="left")
-        end = np.searchsorted(key, highs[k], side="right")
-        count = np.where(live, end - start, 0)
-        if best is None:
-            best = [order, start, count, np.zeros(len(count), dtype=np.int64)]
-        else:
-            use = count < best[2]
-            best[1] = np.where(use, start, best[1])
-            best[2] = np.where(use, count, best[2])
-            best[3] = use.astype(np.int64)
-            best.append(order)
-    order_x, start, count, axis, order_y = best
+        start = np.searchsorted(key, low - widest, side="left")
+        end = np.searchsorted(key, high, side="right")
+        runs.append((order, start, np.where(live, end - start, 0)))
+    (order_x, start_x, count_x), (order_y, start_y, count_y) = runs
+    use_y = count_y < count_x
+    start = np.where(use_y, start_y, start_x)
+    count = np.where(use_y, count_y, count_x)
     sg = np.repeat(np.arange(len(count)), count)
     pos = np.arange(len(sg)) - np.repeat(np.cumsum(count) - count, count) + start.take(sg)
-    gg = np.where(axis.take(sg) == 1, order_y.take(pos), order_x.take(pos))
+    gg = np.where(use_y.take(sg), order_y.take(pos), order_x.take(pos))
     hit = (
         (seg.lo_x.take(sg) <= box[gg, 2])
         & (seg.hi_x.take(sg) >= box[gg, 0])

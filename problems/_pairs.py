@@ -28,6 +28,8 @@ import functools
 
 import numpy as np
 
+from .trajectory import positions_at
+
 _ONE = np.uint64(1)
 #: Element budget per block of pair rows times merged breakpoints in :func:`pair_closest`.
 _DBLOCK = 1 << 15
@@ -137,7 +139,7 @@ def _block_closest(
 
 
 @functools.lru_cache(maxsize=16)
-def _triu(n_rob: int) -> tuple[np.ndarray, np.ndarray]:
+def triu(n_rob: int) -> tuple[np.ndarray, np.ndarray]:
     """``np.triu_indices(n_rob, 1)``, cached and read-only."""
     ia, ib = np.triu_indices(n_rob, 1)
     ia.flags.writeable = False
@@ -149,27 +151,13 @@ def window_boxes(
     times: np.ndarray, points: np.ndarray, h: float, n_win: int
 ) -> tuple[np.ndarray, np.ndarray]:
     """Space boxes ``lo, hi`` ``(B, n_win, 2)`` of trajectories over windows ``[w h, (w+1) h]``."""
-    b, m = times.shape
-    # window of each breakpoint; rows are sorted, so with a row offset the keys sort globally
-    win = np.clip(np.floor(times / h), 0, n_win + 1).astype(np.int64)
-    stride = n_win + 2
-    keys = (win + (np.arange(b) * stride)[:, None]).ravel()
-    q = np.arange(b)[:, None] * stride + np.arange(n_win + 1)  # the window edges w h
-    # leg containing each edge: the last breakpoint before it (clamped to a valid leg)
-    leg = np.searchsorted(keys, q.ravel(), side="left").reshape(b, n_win + 1) - 1
-    leg -= (np.arange(b) * m)[:, None]
-    np.clip(leg, 0, m - 2, out=leg)
-    rows = np.arange(b)[:, None]
-    t0, t1 = times[rows, leg], times[rows, leg + 1]
-    dt = t1 - t0
-    edge = h * np.arange(n_win + 1)
-    frac = np.clip((edge - t0) / np.where(dt > 0, dt, 1.0), 0.0, 1.0)
-    frac[dt <= 0] = 0.0
-    p0 = points[rows, leg]
-    pos = p0 + frac[..., None] * (points[rows, leg + 1] - p0)  # (B, W + 1, 2)
+    b = len(times)
+    pos = positions_at(times, points, h * np.arange(n_win + 1))  # (B, W + 1, 2)
     lo = np.minimum(pos[:, :-1], pos[:, 1:])
     hi = np.maximum(pos[:, :-1], pos[:, 1:])
-    flat = (np.minimum(win, n_win - 1) + (np.arange(b) * n_win)[:, None]).ravel()
+    # breakpoints inside a window widen its box
+    win = np.clip(np.floor(times / h), 0, n_win - 1).astype(np.int64)
+    flat = (win + (np.arange(b) * n_win)[:, None]).ravel()
     lo2, hi2 = lo.reshape(-1, 2), hi.reshape(-1, 2)
     pts = points.reshape(-1, 2)
     np.minimum.at(lo2, flat, pts)
@@ -190,7 +178,7 @@ def candidate_pairs(
     if n_rob < 2 or b == 0:
         return np.zeros(0, np.int64), np.zeros(0, np.int64)
     if n_rob * (n_rob - 1) // 2 <= ALL_PAIRS_UP_TO:  # a handful of robots: all pairs is cheaper
-        ia, ib = _triu(n_rob)
+        ia, ib = triu(n_rob)
         base = (np.arange(n_ind) * n_rob)[:, None]
         return (base + ia).ravel(), (base + ib).ravel()
     horizon = float(times[:, -1].max())

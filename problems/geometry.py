@@ -55,14 +55,13 @@ exactly, so robots that stay apart cost almost nothing.
 
 from __future__ import annotations
 
-import functools
 from typing import NamedTuple
 
 import numpy as np
 
 from ._edges import PreparedEdges, prepare_edges
 from ._interior import interior_length as _interior_length
-from ._pairs import Legs, candidate_pairs, pair_closest
+from ._pairs import Legs, candidate_pairs, pair_closest, triu
 from .trajectory import arc_lengths
 
 __all__ = [
@@ -171,7 +170,7 @@ def min_sync_distance(paths: np.ndarray, times: np.ndarray | None = None) -> np.
     t, x = _flat(paths, times)
     if n_rob < 2 or n == 0:
         return np.full(n, np.inf)
-    ia, ib = _pairs(n_rob)
+    ia, ib = triu(n_rob)
     base = np.arange(n)[:, None] * n_rob
     d, _ = pair_closest(Legs(t, x), (base + ia).ravel(), (base + ib).ravel())
     return d.reshape(n, len(ia)).min(axis=1)
@@ -211,14 +210,14 @@ def close_pairs(
     >>> close_pairs(paths, 0.5).time
     array([2.])
     """
+    return _close(paths, min_separation, times, with_time=True)
+
+
+def _close(paths, min_separation: float, times, with_time: bool) -> ClosePairs:
+    """:func:`close_pairs` (the times as NaN without ``with_time``)."""
     sep = float(min_separation)
     if not np.isfinite(sep) or sep < 0:
         raise ValueError(f"min_separation must be finite and >= 0, got {min_separation!r}")
-    return _close(paths, sep, times, with_time=True)
-
-
-def _close(paths, sep: float, times, with_time: bool) -> ClosePairs:
-    """:func:`close_pairs` (the times as NaN without ``with_time``)."""
     n_rob = np.shape(paths)[1] if np.ndim(paths) == 4 else 0
     t, x = _flat(paths, times)
     ra, rb = candidate_pairs(t, x, max(n_rob, 1), sep) if sep > 0 else (np.zeros(0, int),) * 2
@@ -260,21 +259,9 @@ def separation_shortfall(
     array([[0.5, 0.5, 0. ]])
     """
     n, n_rob = np.shape(paths)[:2] if np.ndim(paths) == 4 else (0, 0)
-    sep = float(min_separation)
-    if not np.isfinite(sep) or sep < 0:
-        raise ValueError(f"min_separation must be finite and >= 0, got {min_separation!r}")
-    pairs = _close(paths, sep, times, with_time=False)
+    pairs = _close(paths, min_separation, times, with_time=False)
     out = np.zeros(n * n_rob)
     gap = float(min_separation) - pairs.distance
     np.add.at(out, pairs.individual * n_rob + pairs.a, gap)
     np.add.at(out, pairs.individual * n_rob + pairs.b, gap)
     return out.reshape(n, n_rob)
-
-
-@functools.lru_cache(maxsize=16)
-def _pairs(n_rob: int) -> tuple[np.ndarray, np.ndarray]:
-    """``np.triu_indices(n_rob, 1)``, cached and read-only (it is slow for what it does)."""
-    ia, ib = np.triu_indices(n_rob, 1)
-    ia.flags.writeable = False
-    ib.flags.writeable = False
-    return ia, ib

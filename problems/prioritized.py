@@ -86,7 +86,7 @@ from pymoo.core.sampling import Sampling
 from ._pairs import MAX_WINDOWS, Legs, pair_closest, window_boxes
 from .arena import Arena
 from .geometry import close_pairs, interior_length, prepare_edges
-from .problem import TIMINGS
+from .problem import TIMINGS, resolve_max_wait
 from .sampling import merge_corners, reference_waypoints
 from .shortest_path import shortest_path
 from .trajectory import arc_lengths, polyline_lengths, positions_at, schedule
@@ -1048,13 +1048,7 @@ def prioritized_plan(
         raise ValueError(f"max_restarts must be an integer >= 0, got {max_restarts!r}")
     if max_restarts < 0:
         raise ValueError(f"max_restarts must be >= 0, got {max_restarts}")
-    xmin, ymin, xmax, ymax = arena.bounds
-    if max_wait is None:
-        max_wait = max(xmax - xmin, ymax - ymin)
-    if isinstance(max_wait, bool) or not isinstance(max_wait, (int, float, np.number)):
-        raise ValueError(f"max_wait must be a number > 0, got {max_wait!r}")
-    if not (math.isfinite(max_wait) and max_wait > 0):
-        raise ValueError(f"max_wait must be finite and > 0, got {max_wait!r}")
+    max_wait = resolve_max_wait(arena, max_wait)
     if isinstance(detour_cost, bool) or not isinstance(detour_cost, (int, float, np.number)):
         raise ValueError(f"detour_cost must be a number >= 0, got {detour_cost!r}")
     if not (math.isfinite(detour_cost) and detour_cost >= 0):

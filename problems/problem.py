@@ -41,12 +41,30 @@ from .objectives import OBJECTIVES
 from .objectives import evaluate as _objectives
 from .trajectory import arrival_times, schedule
 
-__all__ = ["MultiRobotPathProblem", "TIMINGS", "CONFLICTS"]
+__all__ = ["MultiRobotPathProblem", "TIMINGS", "CONFLICTS", "resolve_max_wait"]
 
 #: Timing models: the paper's (``"none"``), a departure delay per robot, delays and waits.
 TIMINGS = ("none", "departure", "waits")
 #: Separation constraint forms.
 CONFLICTS = ("per_robot", "worst")
+
+
+def resolve_max_wait(arena: Arena, max_wait: float | None) -> float:
+    """The bound of every delay and wait: ``max_wait``, checked, or the time to cross the map.
+
+    Raises
+    ------
+    ValueError
+        If ``max_wait`` is not a finite number > 0.
+    """
+    if max_wait is None:
+        xmin, ymin, xmax, ymax = arena.bounds
+        return float(max(xmax - xmin, ymax - ymin))
+    if isinstance(max_wait, bool) or not isinstance(max_wait, (int, float, np.number)):
+        raise ValueError(f"max_wait must be a number > 0, got {max_wait!r}")
+    if not (np.isfinite(max_wait) and max_wait > 0):
+        raise ValueError(f"max_wait must be finite and > 0, got {max_wait!r}")
+    return float(max_wait)
 
 
 class MultiRobotPathProblem(Problem):
@@ -127,17 +145,12 @@ class MultiRobotPathProblem(Problem):
         if conflicts not in CONFLICTS:
             raise ValueError(f"conflicts must be one of {CONFLICTS}, got {conflicts!r}")
         xmin, ymin, xmax, ymax = arena.bounds
-        if max_wait is None:
-            max_wait = max(xmax - xmin, ymax - ymin)
-        if isinstance(max_wait, bool) or not isinstance(max_wait, (int, float, np.number)):
-            raise ValueError(f"max_wait must be a number > 0, got {max_wait!r}")
-        if not (np.isfinite(max_wait) and max_wait > 0):
-            raise ValueError(f"max_wait must be finite and > 0, got {max_wait!r}")
+        max_wait = resolve_max_wait(arena, max_wait)
         self.arena = arena
         self.n_waypoints = int(n_waypoints)
         self.objectives = names
         self.timing = timing
-        self.max_wait = float(max_wait)
+        self.max_wait = max_wait
         self.conflicts = conflicts
         self._edges = prepare_edges(arena.edges)
         self._reference: np.ndarray | None = None
@@ -300,23 +313,17 @@ class MultiRobotPathProblem(Problem):
         if n_rob < 2:
             return inside
         sep = self.arena.min_separation
-        if points is None:
-            points = paths
+        points = paths if points is None else points
         if self.conflicts == "worst":
-            short = _worst_pair(points, sep, times) if sep > 0 else np.zeros((n, 1))
+            short = _worst_pair(points, sep, times)
         else:
-            short = separation_shortfall(points, sep, times) if sep > 0 else np.zeros((n, n_rob))
+            short = separation_shortfall(points, sep, times)
         return np.column_stack([inside, short])
 
     def _evaluate(self, x: np.ndarray, out: dict[str, Any], *args: Any, **kwargs: Any) -> None:
         paths = self.decode(x)
-        delays, waits = self.decode_timing(x)
-        if delays is None:
-            times, points, arrival = None, paths, None
-        else:
-            times, points = schedule(paths, delays, waits)
-            arrival = arrival_times(times)
-        out["F"] = _objectives(paths, self.objectives, arrival=arrival)
+        times, points = schedule(paths, *self.decode_timing(x))
+        out["F"] = _objectives(paths, self.objectives, arrival=arrival_times(times))
         out["G"] = self.constraints(paths, times, points)
 
     # --- reference ----------------------------------------------------------------------------
@@ -347,6 +354,6 @@ def _worst_pair(points: np.ndarray, sep: float, times: np.ndarray | None) -> np.
     from .geometry import close_pairs
 
     pairs = close_pairs(points, sep, times)
-    out = np.zeros(len(points))
+    out = np.zeros(len(points))  # 0 where no pair is closer than sep
     np.maximum.at(out, pairs.individual, sep - pairs.distance)
     return out[:, None]

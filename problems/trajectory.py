@@ -28,10 +28,6 @@ __all__ = [
     "segment_lengths",
 ]
 
-#: Element budget of the comparison blocks of :func:`positions_at`.
-_BLOCK = 1 << 20
-
-
 def segment_lengths(paths: np.ndarray) -> np.ndarray:
     """Lengths of the segments of polylines, ``(..., K, 2) -> (..., K - 1)``.
 
@@ -144,8 +140,8 @@ def positions_at(times: np.ndarray, points: np.ndarray, t: np.ndarray) -> np.nda
     points : array_like, shape (..., M, 2)
         Breakpoint positions.
     t : array_like, shape (T,)
-        Query times; before ``times[..., 0]`` a robot is at its first point, after
-        ``times[..., -1]`` at its last.
+        Query times, in any order; before ``times[..., 0]`` a robot is at its first point,
+        after ``times[..., -1]`` at its last.
 
     Returns
     -------
@@ -163,19 +159,24 @@ def positions_at(times: np.ndarray, points: np.ndarray, t: np.ndarray) -> np.nda
     lead, m = tb.shape[:-1], tb.shape[-1]
     tb2 = tb.reshape(-1, m)
     pb2 = pb.reshape(-1, m, 2)
-    out = np.empty((len(tb2), len(tq), 2))
-    per = max(1, _BLOCK // max(1, len(tq) * m))
-    for r0 in range(0, len(tb2), per):  # blocks of trajectories, bounded memory
-        tr, pr = tb2[r0 : r0 + per], pb2[r0 : r0 + per]
-        # index of the last breakpoint at or before each query (clamped to a valid leg)
-        idx = (tr[:, None, :] <= tq[None, :, None]).sum(axis=2) - 1
-        np.clip(idx, 0, max(m - 2, 0), out=idx)
-        rows = np.arange(len(tr))[:, None]
-        nxt = np.minimum(idx + 1, m - 1)
-        t0, t1 = tr[rows, idx], tr[rows, nxt]
-        dt = t1 - t0
-        frac = np.where(dt > 0, (tq[None] - t0) / np.where(dt > 0, dt, 1.0), 0.0)
-        np.clip(frac, 0.0, 1.0, out=frac)
-        p0, p1 = pr[rows, idx], pr[rows, nxt]
-        out[r0 : r0 + per] = p0 + frac[..., None] * (p1 - p0)
-    return out.reshape(lead + (len(tq), 2))
+    b, n_q = len(tb2), len(tq)
+    order = np.argsort(tq, kind="stable")
+    sq = tq[order]
+    # breakpoints at or before each (sorted) query: each breakpoint counts from the first query
+    # not before it on; one searchsorted over all rows, a histogram and a cumulative sum
+    first = np.searchsorted(sq, tb2, side="left")  # (B, M)
+    hist = np.zeros((b, n_q + 1), dtype=np.int64)
+    np.add.at(hist, (np.repeat(np.arange(b), m), first.ravel()), 1)
+    leg = np.cumsum(hist[:, :n_q], axis=1) - 1  # last breakpoint at or before each query
+    np.clip(leg, 0, max(m - 2, 0), out=leg)
+    rows = np.arange(b)[:, None]
+    nxt = np.minimum(leg + 1, m - 1)
+    t0, t1 = tb2[rows, leg], tb2[rows, nxt]
+    dt = t1 - t0
+    frac = np.where(dt > 0, (sq[None] - t0) / np.where(dt > 0, dt, 1.0), 0.0)
+    np.clip(frac, 0.0, 1.0, out=frac)
+    p0 = pb2[rows, leg]
+    pos = p0 + frac[..., None] * (pb2[rows, nxt] - p0)
+    out = np.empty_like(pos)
+    out[:, order] = pos
+    return out.reshape(lead + (n_q, 2))

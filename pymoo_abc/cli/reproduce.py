@@ -27,6 +27,8 @@ from pathlib import Path
 
 import numpy as np
 
+from problems.trajectory import polyline_lengths
+
 from .errors import CliError
 from .paper import (
     MODES,
@@ -40,7 +42,7 @@ from .paper import (
 )
 from .progress import Progress
 from .run import Outcome, Task
-from .solve import DEFAULT_N_EVAL, robot_lengths
+from .solve import DEFAULT_N_EVAL
 
 ARENAS = ("case1", "case2_three", "case2_four", "case3")
 SETS = ("random", "seeded", "default")
@@ -96,7 +98,7 @@ def best_of(problem, outcomes: list[Outcome]) -> dict:
         if not o.X:
             continue
         paths = problem.decode(np.asarray(o.X))
-        tot = robot_lengths(paths).sum(axis=1)
+        tot = polyline_lengths(paths).sum(axis=1)
         i = int(np.argmin(tot))
         per_run.append(float(tot[i]))
         if tot[i] < best_len:
@@ -112,7 +114,7 @@ def best_of(problem, outcomes: list[Outcome]) -> dict:
         out.update(
             paths=paths,
             F=[float(v) for v in F],
-            lengths=[float(v) for v in robot_lengths(paths[None])[0]],
+            lengths=[float(v) for v in polyline_lengths(paths[None])[0]],
             total=best_len,
             smoothness_deg=[float(v) for v in np.degrees(_per_robot(problem, paths, "smoothness"))],
         )

@@ -38,11 +38,6 @@ GIF_FPS = 8
 MAX_CONFLICTS_SHOWN = 10
 
 
-def robot_lengths(paths: np.ndarray) -> np.ndarray:
-    """Per-robot polyline lengths, ``(N, R, K, 2) -> (N, R)``."""
-    return polyline_lengths(paths)
-
-
 def _check_output(path: str | None, suffix: str, option: str) -> Path | None:
     """The output path, checked before any work: suffix, folder exists and is writable."""
     if path is None:
@@ -69,7 +64,7 @@ def _pick_rows(n: int, rows: int) -> np.ndarray:
 def front_table(problem, F: np.ndarray, paths: np.ndarray, rows: int) -> str:
     """A plain-text table of the front (per-robot lengths for up to 6 robots)."""
     ref = problem.reference_lengths()
-    lengths = robot_lengths(paths)
+    lengths = polyline_lengths(paths)
     gap = (lengths.sum(axis=1) - ref.sum()) / ref.sum() * 100.0
     names = list(problem.objectives)
     per_robot = problem.arena.n_robots <= 6
@@ -261,7 +256,7 @@ def solve(
         keep = np.array([int(np.nanargmin(np.where(np.isfinite(CV), CV, np.inf)))])
     X, F, CV = X[keep], F[keep], CV[keep]
     paths = problem.decode(X)
-    lengths = robot_lengths(paths)
+    lengths = polyline_lengths(paths)
     order = np.argsort(lengths.sum(axis=1), kind="stable")  # shortest first
     X, F, CV, paths, lengths = X[order], F[order], CV[order], paths[order], lengths[order]
     notes = [] if feasible else conflicts(problem, X[0])

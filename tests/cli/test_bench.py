@@ -323,9 +323,11 @@ def test_ctrl_c_with_worker_processes_keeps_finished_rows(run_cli, tmp_path, mon
     assert not list(out.rglob("*.tmp"))
 
 
-def test_summary_warns_when_runs_lie_outside_the_reference_box(run_cli, tmp_path, monkeypatch):
+def test_summary_warns_when_runs_lie_outside_the_reference_box(
+    run_cli, tmp_path, monkeypatch, straight_arena
+):
     arena = tmp_path / "straight.toml"
-    arena.write_text(STRAIGHT)
+    arena.write_text(straight_arena)
     monkeypatch.chdir(tmp_path)
     out = tmp_path / "b"
     args = ["-p", "straight.toml", "-a", "nsga2", "--seeds", "2", "--n-eval", "100"]
@@ -336,22 +338,6 @@ def test_summary_warns_when_runs_lie_outside_the_reference_box(run_cli, tmp_path
     assert {r["hv"] for r in _rows(out)} == {"0.0"}  # random paths: far outside the box
     assert "**warning** straight: none of the 2 runs has a front point inside" in stdout
     assert "nan" not in (out / "summary.md").read_text()
-
-
-#: Two robots on parallel straight diagonal lines: smoothness of the exact paths is ~1e-15.
-STRAIGHT = """name = "straight"
-bounds = [0, 0, 14, 14]
-robot_radius = 0.1
-clearance = 0.0
-[[robots]]
-start = [1, 1]
-target = [10.3, 7.7]
-[[robots]]
-start = [2.5, 1]
-target = [11.8, 7.7]
-[metadata]
-objectives = ["length", "smoothness"]
-"""
 
 
 def _gate(monkeypatch):
@@ -424,16 +410,16 @@ def test_dask_cluster_failures_end_with_a_message(tmp_path, monkeypatch, capsys,
     assert len(_rows(out)) == 1 and (out / "summary.md").exists()
 
 
-def test_arena_files_are_shipped_to_dask_workers(tmp_path, monkeypatch):
+def test_arena_files_are_shipped_to_dask_workers(tmp_path, monkeypatch, straight_arena):
     from pymoo_abc.cli.cluster import materialise, run_shipped, ship_arena
     from pymoo_abc.cli.run import Task
 
     arena = tmp_path / "straight.toml"
-    arena.write_text(STRAIGHT)
+    arena.write_text(straight_arena)
     shipped = ship_arena(str(arena))
     path = materialise(shipped)
     assert path != str(arena) and Path(path).name == "straight.toml"
-    assert Path(path).read_text() == STRAIGHT
+    assert Path(path).read_text() == straight_arena
     arena.unlink()  # the worker does not need the submitting machine's file
     task = Task(str(arena), "nsga2", 1, 100, [40.0, 1.0], sampling="random", name="straight")
     outcome = run_shipped(bench_mod._safe_run, task, shipped)
@@ -441,7 +427,7 @@ def test_arena_files_are_shipped_to_dask_workers(tmp_path, monkeypatch):
     assert outcome.task.label == "straight" and outcome.n_eval >= 100
     # relative arena paths become absolute before runs leave this process
     monkeypatch.chdir(tmp_path)
-    arena.write_text(STRAIGHT)
+    arena.write_text(straight_arena)
     from pymoo_abc.cli.registry import get_algorithm_spec, get_problem_spec
 
     tasks = bench_mod._plan(

@@ -168,9 +168,9 @@ def test_arena_reference_has_a_tolerance_and_a_floor():
         arena_reference([np.nan, 1.0], ["length", "smoothness"])
 
 
-def test_reference_point_of_parallel_straight_robots(tmp_path):
+def test_reference_point_of_parallel_straight_robots(tmp_path, straight_arena):
     path = tmp_path / "straight.toml"
-    path.write_text(STRAIGHT_ARENA)
+    path.write_text(straight_arena)
     spec = get_problem_spec(str(path))
     problem = spec.build()
     paths = reference_paths(problem)
@@ -296,17 +296,3 @@ def test_pool_reports_the_run_whose_worker_died():
     assert "killed by SIGKILL" in lost[tasks[2]]
 
 
-#: Two robots on parallel straight diagonal lines (no obstacle): the exact paths are straight.
-STRAIGHT_ARENA = """name = "straight"
-bounds = [0, 0, 14, 14]
-robot_radius = 0.1
-clearance = 0.0
-[[robots]]
-start = [1, 1]
-target = [10.3, 7.7]
-[[robots]]
-start = [2.5, 1]
-target = [11.8, 7.7]
-[metadata]
-objectives = ["length", "smoothness"]
-"""

@@ -184,6 +184,22 @@ def test_interior_length_matches_shapely(data):
     assert close.all(), (p[~close], q[~close], got[~close], ref[~close])
 
 
+def test_many_rings_take_the_sorted_sweep_and_agree_with_shapely(monkeypatch):
+    """Past DENSE_PAIRS the (segment, ring) boxes are matched by sorting: same lengths."""
+    import problems._interior as interior_mod
+
+    rng = np.random.default_rng(5)
+    shelves = shapely.union_all([box(x, y, x + 2, y + 0.6) for x in range(0, 20, 3) for y in
+                                 range(0, 20, 2)])  # fmt: skip
+    p = rng.uniform(-1, 21, (3000, 2))
+    q = p + rng.normal(0, 2, (3000, 2))
+    e = edges_of(shelves)
+    dense = interior_length(p, q, e)
+    monkeypatch.setattr(interior_mod, "DENSE_PAIRS", 0)
+    np.testing.assert_array_equal(interior_length(p, q, e), dense)
+    np.testing.assert_allclose(dense, shapely_interior(p, q, shelves), atol=1e-9)
+
+
 def test_segment_a_hair_off_an_edge_follows_the_documented_tolerance():
     """The example hypothesis once found: 1e-12 inside a square's edge counts as on it."""
     square = box(0, 0, 2, 2)
