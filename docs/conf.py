@@ -54,6 +54,7 @@ autosummary_generate = True
 autosummary_imported_members = False
 autodoc_default_options = {"members": True, "inherited-members": False, "show-inheritance": True}
 autodoc_typehints = "none"  # numpydoc sections already give the types
+autodoc_preserve_defaults = True  # signatures show FLOAT_RANDOM_SAMPLING, not an object repr
 autodoc_member_order = "bysource"
 numpydoc_show_class_members = False
 numpydoc_show_inherited_class_members = False

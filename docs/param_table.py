@@ -2,7 +2,9 @@
 
 One row per parameter of ``Class.__init__``: its name, its default (from the signature, so the
 table cannot drift from the code) and its description (from the numpydoc ``Parameters``
-section of the class docstring).
+section of the class docstring: what the parameter does, the reason for its default and a link
+to the page that holds the measurements, ``docs/defaults.rst``). A description is one
+paragraph; its lines are joined.
 """
 
 from __future__ import annotations
@@ -44,6 +46,8 @@ class ParameterTable(SphinxDirective):
 
     def run(self) -> list[Any]:
         cls = _resolve(self.arguments[0])
+        # rebuild the page when the docstring or the signature changes
+        self.env.note_dependency(inspect.getfile(cls))
         doc = NumpyDocString(inspect.getdoc(cls) or "")
         described = {}
         for p in doc["Parameters"]:
@@ -51,7 +55,7 @@ class ParameterTable(SphinxDirective):
                 described[name.strip().lstrip("*")] = _description(p.desc)
         sig = inspect.signature(cls.__init__)
         caption = self.options.get("caption", f"Parameters of ``{cls.__name__}``")
-        lines = [f".. list-table:: {caption}", "   :header-rows: 1", "   :widths: 18 22 60", "",
+        lines = [f".. list-table:: {caption}", "   :header-rows: 1", "   :widths: 16 18 66", "",
                  "   * - parameter", "     - default", "     - meaning"]
         for name, param in sig.parameters.items():
             if name == "self":

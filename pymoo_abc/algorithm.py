@@ -23,10 +23,12 @@ copied), which keeps the colony spread over the whole front instead of collapsin
 small region of it.
 
 Every evaluated candidate is offered to the external Pareto archive (:mod:`pymoo_abc.archive`),
-which is what ``opt``, ``res.X`` and ``res.F`` report. The archive is updated once per cycle,
-with all of the cycle's candidates (halving the pruning work; the onlookers' guides come from the
-archive as it was at the start of the cycle). A batch never asks for more evaluations
-than an evaluation-limited termination has left: the last one is trimmed.
+which is what ``opt``, ``res.X`` and ``res.F`` report. While nothing feasible has been found it
+holds the least infeasible solution, which ``res`` reports, as for every pymoo algorithm, only
+with ``minimize(..., return_least_infeasible=True)`` (else ``None``). The archive is updated
+once per cycle, with all of the cycle's candidates (halving the pruning work; the onlookers'
+guides come from the archive as it was at the start of the cycle). A batch never asks for more
+evaluations than an evaluation-limited termination has left: the last one is trimmed.
 
 An evaluation with a NaN or infinite objective or constraint value is invalid
 (:mod:`pymoo_abc.violation`): it loses every greedy selection and roulette, never enters the
@@ -67,6 +69,7 @@ from pymoo_abc.search import (
     segment_mask,
 )
 from pymoo_abc.selection import TIE_POLICIES, best_sources, greedy_replace
+from pymoo_abc.validation import check_choice, check_int, check_number
 from pymoo_abc.violation import NonFiniteWarning, evaluated_arrays, n_invalid
 
 _ALGORITHM_KWARGS = frozenset(inspect.signature(Algorithm.__init__).parameters) - {"self", "kwargs"}
@@ -80,24 +83,6 @@ INITIAL_PER_SOURCE = 4
 # operator defaults (stateless; the output is deep-copied by ``Algorithm.setup``)
 FLOAT_RANDOM_SAMPLING = FloatRandomSampling()
 AMOABC_OUTPUT = AMOABCOutput()
-
-
-def _check_int(name: str, value: Any, low: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
-        raise ValueError(f"{name}: expected an integer >= {low}, got {value!r}")
-    return int(value)
-
-
-def _check_float(name: str, value: Any, low: float, high: float, low_open: bool = False) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a number, got {value!r}") from None
-    ok = np.isfinite(v) and (v > low if low_open else v >= low) and v <= high
-    if not ok:
-        interval = f"{'(' if low_open else '['}{low}, {high}]"
-        raise ValueError(f"{name}: expected a number in {interval}, got {value!r}")
-    return v
 
 
 def _bounds(problem: Any) -> tuple[np.ndarray, np.ndarray]:
@@ -152,140 +137,104 @@ def _check_weights(weights: Any) -> np.ndarray | None:
     try:
         w = np.asarray(weights, dtype=float)
     except (TypeError, ValueError):
-        raise ValueError(f"weights: expected a sequence of numbers, got {weights!r}") from None
+        raise ValueError(f"weights must be a sequence of numbers, got {weights!r}") from None
     if w.ndim != 1 or len(w) == 0:
-        raise ValueError(f"weights: expected a 1-D sequence, got shape {w.shape}")
+        raise ValueError(f"weights must be a 1-D sequence, got shape {w.shape}")
     if not np.all(np.isfinite(w)) or np.any(w < 0):
-        raise ValueError(f"weights: must be finite and non-negative, got {w.tolist()}")
+        raise ValueError(f"weights must be finite and non-negative, got {w.tolist()}")
     if abs(w.sum() - 1.0) > 1e-8:
-        raise ValueError(f"weights: must sum to 1, got sum {w.sum():.12g}")
+        raise ValueError(f"weights must sum to 1, got sum {w.sum():.12g}")
     return w
+
+
+def _check_dim_rate(dim_rate: Any) -> float | str:
+    if isinstance(dim_rate, str):
+        if dim_rate != "auto":
+            raise ValueError(
+                f"dim_rate must be a finite number >= 0 and <= 1 or 'auto', got {dim_rate!r}"
+            )
+        return dim_rate
+    return check_number("dim_rate", dim_rate, 0, 1)
+
+
+def _check_sampling(sampling: Any) -> Sampling | Population | np.ndarray:
+    if not isinstance(sampling, (Sampling, Population, np.ndarray)):
+        raise ValueError(
+            f"sampling must be a pymoo Sampling, Population or ndarray, got {sampling!r}"
+        )
+    return sampling
 
 
 class AMOABC(Algorithm):
     """Adaptive Multi-Objective Artificial Bee Colony.
 
+    Every default below was measured: :doc:`/defaults` gives the numbers and the commands.
+
     Parameters
     ----------
     n_sources : int
-        Food sources (= employed bees = onlooker bees); a cycle costs ``2 * n_sources``
-        evaluations (plus one per scout). Default 25: 20-25 gave the best hypervolume at
-        10,000 evaluations, 30+ lost on the interior-optimum and multimodal checks, fewer
-        sources cost more per-batch overhead.
+        Food sources (= employed = onlooker bees); a cycle costs ``2 * n_sources`` evaluations
+        plus one per scout. Default 25, the best at 10,000 evaluations
+        (:ref:`measured <defaults-n-sources>`).
     limit : int, optional
-        Unsuccessful trials before a source is abandoned. Default ``n_sources * n_var``, the
-        classic ABC choice (``SN * D``). Smaller limits (10, 30) did not help on ZDT4 and hurt
-        elsewhere; with the default, scouts seldom fire within 10,000 evaluations.
+        Failed trials before a source is abandoned to a scout. Default ``n_sources * n_var``,
+        the classic ``SN * D``; smaller limits did not help (:ref:`measured <defaults-limit>`).
     n_scouts : int
-        Most sources abandoned per cycle (paper: 1; 0 disables the scout phase).
+        Most sources abandoned per cycle. Default 1, the paper's; 0 disables the scouts.
     sampling : Sampling, Population or ndarray
-        Initial sample, as in pymoo's NSGA2; at least ``n_sources`` rows (rows beyond
-        ``n_initial`` are ignored). A row with a NaN or infinite variable is refused
-        (``ValueError``); an already evaluated one with NaN or infinite objectives or
-        constraints counts as invalid.
+        Initial sample, as in pymoo's NSGA2 (default uniform random); at least ``n_sources``
+        rows, the first ``n_initial`` used. NaN or infinite variables raise ``ValueError``.
     archive_size : int
-        Bound on the external Pareto archive.
+        Bound on the external Pareto archive that ``res.X``/``res.F`` report. Default 100.
     phi : str, PhiRule or callable
-        Coefficient rule of Eq. 6: ``"abc"`` (``U[-1, 1]``), ``"amoabc1"`` (Eq. 10,
-        ``U[-0.5, 0.5]``; the default, it tied the classic rule on ZDT1/ZDT3/DTLZ2 and won on
-        the interior-optimum and multimodal checks), ``"amoabc2"`` (Eq. 11), ``"amoabc3"``
-        (Eqs. 12-13), a :class:`~pymoo_abc.phi.PhiRule`, or ``func(algorithm, shape) -> array``.
+        Coefficient rule: ``"abc"`` (``U[-1, 1]``), the paper's ``"amoabc1"``, ``"amoabc2"``,
+        ``"amoabc3"``, a :class:`~pymoo_abc.phi.PhiRule` or ``func(algorithm, shape)``.
+        Default ``"amoabc1"``, ``U[-0.5, 0.5]``: the best with interior optima
+        (:ref:`measured <defaults-phi>`).
     weights : sequence of float, optional
-        ``None``: Pareto mode. Otherwise non-negative weights summing to 1, one per objective:
-        the weighted-sum mode (Eq. 9) with Eq. 5's fitness and Eq. 7's roulette on the scalar cost.
+        ``None`` (default): Pareto mode. Else one non-negative weight per objective, summing
+        to 1: the weighted-sum mode (Eq. 9).
     dim_rate : float or "auto"
-        Probability that a move changes each dimension (at least one always changes); 0 is the
-        classic one-dimension move. ``"auto"`` (the default, resolved in ``setup`` as
-        ``dim_rate_``) is 0.1 for up to 100 variables and ``1 / n_var`` beyond, i.e. about two
-        moved dimensions per move. On ZDT1/ZDT3/DTLZ2 (12-30 variables) 0.05 and 0.2 were
-        within noise of 0.1, and 0.1 was best on the paper arenas with 8-12 waypoints
-        (32-96 variables). With more variables 0.1 moves too many coordinates at once for
-        the colony to untangle two robots that meet: on ``case2_four`` seeded with the exact
-        shortest paths (``problems.ReferencePathSampling``), 10,000 evaluations, 0.1 reached a
-        feasible front in 1 of 3 seeds at 144 variables (18 waypoints) and 0 of 3 at 280 (35),
-        ``1 / n_var`` in 3 of 3 and 6 of 6, and ``10 / n_var`` only in 4 of 6 at 280. Below 100
-        variables ``1 / n_var`` reached feasibility sooner but gave a lower median
-        hypervolume (``case2_four`` with 12 waypoints, 8 seeds: 0.70 against 0.86; NSGA-II
-        0.61), hence the switch at 100.
+        Probability that a move changes each dimension (at least one changes; 0 is the classic
+        move). Default ``"auto"`` (``dim_rate_``): 0.1, or ``1 / n_var`` beyond 100 variables,
+        where 0.1 could not untangle robots (:ref:`measured <defaults-dim-rate>`).
     guidance : float
-        ``psi_max``: the pull toward an archive member drawn by ``guide`` (the best source in
-        the weighted mode) is ``psi * (a_j - x_j)`` with ``psi ~ U[0, guidance]``; 0 gives the
-        plain Eq. 6. Default 1.5 (1.0 lost badly on ZDT1/ZDT3; 2.0 won only on bound-optimum
-        problems). With the crowding guides and re-seeding below, 2.0 raised ``case1``'s median
-        hypervolume (8 seeds) from 0.175 to 0.179 but lowered ZDT1/ZDT3 with an interior
-        optimum by 0.006/0.005, so the default stays 1.5.
+        ``psi_max`` of the pull ``psi * (a_j - x_j)`` toward a guide ``a`` drawn by ``guide``
+        (0: plain Eq. 6). Default 1.5: 1.0 lost on ZDT, 2.0 won only with optima on a bound
+        (:ref:`measured <defaults-guidance>`).
     on_tie : {"keep", "replace", "random", "crowding"}
-        Greedy selection when parent and candidate are mutually non-dominated (default keep
-        the parent; "replace" lost on ZDT1 with an interior optimum). ``"crowding"`` takes the
-        candidate when it is farther than the parent from its nearest archive member
-        (normalised objectives); it raised ``case1``'s hypervolume alone (0.147 to 0.159) but
-        lowered it in combination with the defaults below (0.164 against 0.171).
+        When neither parent nor candidate dominates: keep the parent, replace it, toss a coin,
+        or take the one farther from the archive. Default ``"keep"``; no other helped with the
+        other defaults (:ref:`measured <defaults-on-tie>`).
     guide : {"crowding", "uniform"}
-        How the archive member that pulls a move is drawn (Pareto mode): ``"uniform"``, or
-        with probability proportional to its crowding distance, the boundary points counting
-        twice the largest finite distance (as in MOPSO-CD). Default ``"crowding"``.
+        How the guiding archive member is drawn (Pareto mode): by crowding distance, as in
+        MOPSO-CD, or uniformly. Default ``"crowding"``: it spreads the front
+        (:ref:`measured <defaults-reseed-after>`).
     reseed_after : int or None
-        Failures in a row after which a source is moved, at the end of the cycle, onto an
-        archive member drawn like a crowding guide (Pareto mode; no evaluation; ``None``
-        disables it). Default 20. Because it resets the trial counter, the scout phase fires
-        only if ``limit < reseed_after``. Measured at 10,000 evaluations (``pymoo-abc bench``,
-        detour start): on ``case1`` (2 robots, length + separation) the median hypervolume
-        rose from 0.147 (uniform guides, no re-seeding, 5 seeds; NSGA-II 0.180) to 0.167 with
-        re-seeding alone and 0.170/0.173/0.173 with crowding guides and ``reseed_after``
-        5/8/12 (8 seeds), and the archive went from 33-53 to 89-100 points; ``case2_four``
-        and ``case3`` did not change beyond noise (``case3``: 186.004 for every variant and
-        NSGA-II). ``reseed_after=2`` reached only 0.48 on ZDT1 at 5,000 evaluations and 3 lost
-        0.006-0.01 on ZDT1/ZDT3; with 8 (and crowding guides) ZDT1/ZDT3/DTLZ2 and their
-        interior-optimum variants stayed within 0.001 of the previous defaults (5 seeds).
-        Re-seeding costs the multimodal ZDT4 its decision-space spread: median HV over 11
-        seeds 0.000 / 0.001 / 0.199 / 0.206 / 0.297 with ``reseed_after`` 8 / 12 / 20 / 30 /
-        ``None`` (NSGA-II 0.193), against ``case1`` 0.172 / - / 0.167 / - / 0.151 and
-        ``case2_four`` 317.2 / - / 315.1 / - / 315.1; ZDT1/ZDT3/DTLZ2 are equal for 8 and 20.
-        20 is the compromise.
-    n_initial : int, optional
-        Size of the initial sample (at least ``n_sources``; default ``4 * n_sources``, i.e.
-        100, the population of pymoo's NSGA2). All of it is evaluated and offered to the
-        archive, and its ``n_sources`` best, ranked as NSGA-II's survival does
-        (:func:`~pymoo_abc.selection.best_sources`), become the food sources. A Population or
-        array with fewer rows is used whole. ``n_initial=n_sources`` is the paper's start. With
-        a start built around a few good solutions (the ``detour`` start of the path problems)
-        25 samples may miss the best of them: on ``case2_four`` (3,000 evaluations, 11 seeds,
-        with the segment moves below) the median hypervolume went from 316.0 to 317.0 (seed 1:
-        the best feasible initial length 84.008 among 25 samples, 83.925 among 100);
-        ZDT1/ZDT3/DTLZ2 (10,000 evaluations, 5 seeds) were unchanged within 0.001.
-    segment_rate : float
-        Probability that a move is a *segment move* (:mod:`pymoo_abc.search`) instead of the
-        per-dimension move: one contiguous run of variables (two-point crossover cuts) moves as
-        one piece by Eq. 6, with one ``phi`` and one pull ``psi ~ U[0, segment_guidance]``
-        toward the guide for the whole run. It mixes very different solutions without breaking
-        their pieces (a robot's consecutive waypoints), which the per-dimension move does not
-        do. 0 disables it (with ``n_initial=n_sources`` this is the previous algorithm, draw for
-        draw). Default 0.5. Measured with ``pymoo-abc bench`` (detour start, 3,000
-        evaluations, median HV of seeds 1-11; NSGA-II / MOEA/D in brackets): ``case1`` 0.148
-        without segment moves and 0.167 with the defaults (0.161 / 0.120), ``case2_four``
-        312.8 and 317.0 (316.8 / 315.5); on seeds 12-22 0.148 and 0.175 (0.160 / 0.120),
-        310.0 and 316.9 (316.7 / 314.5); at 10,000 evaluations 0.167 and 0.198 (0.180 /
-        0.128), 315.5 and 317.5 (318.9 / 316.9: NSGA-II keeps smoothing the single-point
-        front of ``case2_four`` after AMOABC's colony has collapsed). Rates 0.3 / 0.5 / 0.7
-        (with ``n_initial=100``, another random stream) gave ``case1`` 0.167 / 0.171 / 0.172
-        and ``case2_four`` 316.6 / 317.0 / 317.0; ZDT1/ZDT3/DTLZ2 at 10,000 evaluations stayed
-        within 0.001 of each other for all three and of the runs without segment moves.
-    segment_guidance : float
-        ``psi_max`` of the segment move (0: no pull, the run moves along ``x - x_k`` only).
-        Default 3.0, twice ``guidance``: the run is carried past the guide as often as short
-        of it. A smaller pull collapses the front on ZDT (rate 0.5, 10,000 evaluations, median
-        HV of 5 seeds, ZDT1 / ZDT3): 0.5 gave 0.770 / 1.170, 1.0 0.679 / 1.058, 1.5 0.867 /
-        1.315, 2.0 0.871 / 1.327, 3.0 0.872 / 1.328 (0.871 / 1.327 without segment moves); on
-        ``case1`` / ``case2_four`` (3,000 evaluations, 11 seeds) 1.5 / 2.0 / 3.0 gave 0.161 /
-        0.168 / 0.171 and 317.1 / 317.1 / 317.0.
+        Failures in a row after which a source moves onto an archive member drawn like a guide
+        (Pareto mode, no evaluation; ``None``: never); scouts then fire only if
+        ``limit < reseed_after``. Default 20, a compromise between the paths' front spread and
+        ZDT4's (:ref:`measured <defaults-reseed-after>`).
     repair : {"clip", "random", "reflect"}
-        How a coordinate that leaves the bounds is brought back (default clip; "random" was
-        equal on the interior-optimum check and worse on ZDT1).
+        How a coordinate that leaves the bounds is brought back. Default ``"clip"``; ``"random"``
+        was worse on ZDT1 (:ref:`measured <defaults-repair>`).
+    n_initial : int, optional
+        Size of the initial sample, all evaluated; its ``n_sources`` best
+        (:func:`~pymoo_abc.selection.best_sources`) become the sources (``n_sources``: the
+        paper's start). Default ``4 * n_sources``: it finds the best of a few good starts more
+        often (:ref:`measured <defaults-n-initial>`).
+    segment_rate : float
+        Share of the moves that move one contiguous run of variables as one piece (a robot's
+        consecutive waypoints; :mod:`pymoo_abc.search`). Default 0.5: higher hypervolume on the
+        path problems, ZDT/DTLZ unchanged (:ref:`measured <defaults-segment-rate>`).
+    segment_guidance : float
+        ``psi_max`` of the segment move (0: no pull). Default 3.0, twice ``guidance``; a weaker
+        pull collapsed the ZDT fronts (:ref:`measured <defaults-segment-guidance>`).
     output : Output
         The ``verbose=True`` display (default :class:`~pymoo_abc.output.AMOABCOutput`).
     **kwargs
-        Passed to :class:`pymoo.core.algorithm.Algorithm` (``termination``, ``seed``,
-        ``save_history``, ``callback``, ...). Anything else raises ``TypeError``.
+        pymoo's :class:`~pymoo.core.algorithm.Algorithm` options (``termination``, ``seed``,
+        ``return_least_infeasible``, ...); anything else raises ``TypeError``.
     """
 
     def __init__(
@@ -314,46 +263,27 @@ class AMOABC(Algorithm):
             raise TypeError(f"AMOABC() got unexpected keyword argument(s): {', '.join(unknown)}")
         super().__init__(output=output, **kwargs)
 
-        self.n_sources = _check_int("n_sources", n_sources, 2)
-        self.limit = None if limit is None else _check_int("limit", limit, 1)
-        self.n_scouts = _check_int("n_scouts", n_scouts, 0)
-        self.archive_size = _check_int("archive_size", archive_size, 1)
+        self.n_sources = check_int("n_sources", n_sources, low=2)
+        self.limit = None if limit is None else check_int("limit", limit, low=1)
+        self.n_scouts = check_int("n_scouts", n_scouts, low=0)
+        self.archive_size = check_int("archive_size", archive_size, low=1)
         self.phi = get_phi(phi)
         self.weights = _check_weights(weights)
-        if isinstance(dim_rate, str):
-            if dim_rate != "auto":
-                raise ValueError(
-                    f"dim_rate: expected a number in [0, 1] or 'auto', got {dim_rate!r}"
-                )
-            self.dim_rate: float | str = dim_rate
-        else:
-            self.dim_rate = _check_float("dim_rate", dim_rate, 0.0, 1.0)
-        self.dim_rate_ = self.dim_rate if not isinstance(self.dim_rate, str) else math.nan
-        self.guidance = _check_float("guidance", guidance, 0.0, math.inf)
-        if on_tie not in TIE_POLICIES:
-            raise ValueError(f"on_tie: expected one of {TIE_POLICIES}, got {on_tie!r}")
-        self.on_tie = on_tie
-        if guide not in GUIDES:
-            raise ValueError(f"guide: expected one of {GUIDES}, got {guide!r}")
-        self.guide = guide
+        self.dim_rate = _check_dim_rate(dim_rate)
+        self.dim_rate_ = math.nan if isinstance(self.dim_rate, str) else self.dim_rate
+        self.guidance = check_number("guidance", guidance, low=0)
+        self.on_tie = check_choice("on_tie", on_tie, TIE_POLICIES)
+        self.guide = check_choice("guide", guide, GUIDES)
         self.reseed_after = (
-            None if reseed_after is None else _check_int("reseed_after", reseed_after, 1)
+            None if reseed_after is None else check_int("reseed_after", reseed_after, low=1)
         )
-        if repair not in REPAIRS:
-            raise ValueError(f"repair: expected one of {REPAIRS}, got {repair!r}")
-        self.repair = repair
-        self.n_initial = None if n_initial is None else _check_int("n_initial", n_initial, 1)
-        if self.n_initial is not None and self.n_initial < self.n_sources:
-            raise ValueError(
-                f"n_initial: expected at least n_sources={self.n_sources}, got {n_initial!r}"
-            )
-        self.segment_rate = _check_float("segment_rate", segment_rate, 0.0, 1.0)
-        self.segment_guidance = _check_float("segment_guidance", segment_guidance, 0.0, math.inf)
-        if not isinstance(sampling, (Sampling, Population, np.ndarray)):
-            raise ValueError(
-                f"sampling: expected a pymoo Sampling, Population or ndarray, got {sampling!r}"
-            )
-        self.sampling = sampling
+        self.repair = check_choice("repair", repair, REPAIRS)
+        self.n_initial = (
+            None if n_initial is None else check_int("n_initial", n_initial, low=self.n_sources)
+        )
+        self.segment_rate = check_number("segment_rate", segment_rate, 0, 1)
+        self.segment_guidance = check_number("segment_guidance", segment_guidance, low=0)
+        self.sampling = _check_sampling(sampling)
         self.initialization = Initialization(sampling)
 
         # run state (set in _setup / _initialize_advance)
@@ -374,7 +304,7 @@ class AMOABC(Algorithm):
     def _setup(self, problem: Any, **kwargs: Any) -> None:
         if self.weights is not None and len(self.weights) != problem.n_obj:
             raise ValueError(
-                f"weights: expected {problem.n_obj} weights (one per objective), "
+                f"weights must hold {problem.n_obj} values (one per objective), "
                 f"got {len(self.weights)}"
             )
         self.xl, self.xu = _bounds(problem)

@@ -40,25 +40,19 @@ from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 from pymoo_abc.violation import mark_invalid, population_arrays
 
 
-def _compare(P: np.ndarray, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``le[i, j]``: ``P[i] <= Q[j]`` in every objective; ``ge[i, j]``: ``P[i] >= Q[j]``.
+def _weakly_dominates(P: np.ndarray, Q: np.ndarray | None = None) -> np.ndarray:
+    """``le[i, j]``: ``P[i] <= Q[j]`` in every objective (``Q`` defaults to ``P``).
 
-    A loop over the (few) objectives of 2-D comparisons, much faster than 3-D broadcasting.
+    Weak dominance: equal rows dominate each other. pymoo's
+    ``Dominator.calc_domination_matrix`` gives strict dominance only (equal rows count as
+    non-dominated, which is why it cannot tell a duplicate from a trade-off) and took 13-20
+    times as long on 1,000 points (it builds ``(n * m, n_obj)`` arrays), so this loop of 2-D
+    comparisons over the (few) objectives stays; the tests check it against pymoo's.
     """
+    Q = P if Q is None else Q
     le = np.ones((len(P), len(Q)), dtype=bool)
-    ge = np.ones((len(P), len(Q)), dtype=bool)
     for k in range(P.shape[1]):
-        p, q = P[:, k, None], Q[None, :, k]
-        le &= p <= q
-        ge &= p >= q
-    return le, ge
-
-
-def _weakly_dominates(P: np.ndarray) -> np.ndarray:
-    """``le[i, j]``: ``P[i] <= P[j]`` in every objective."""
-    le = np.ones((len(P), len(P)), dtype=bool)
-    for k in range(P.shape[1]):
-        le &= P[:, k, None] <= P[None, :, k]
+        le &= P[:, k, None] <= Q[None, :, k]
     return le
 
 
@@ -181,7 +175,8 @@ class ParetoArchive:
             return self
         # candidates weakly dominated by (or equal to) an archive member cannot enter;
         # ge[a, r]: candidate r weakly dominates archive member a (kept for the last step)
-        le, ge = _compare(self.F, F[rows])
+        le = _weakly_dominates(self.F, F[rows])
+        ge = _weakly_dominates(F[rows], self.F).T
         enter = ~le.any(axis=0)
         rows, ge = rows[enter], ge[:, enter]
         if len(rows) == 0:

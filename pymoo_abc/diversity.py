@@ -1,20 +1,21 @@
 """Archive-based diversity measures used to spread the colony along the front (vectorised).
 
-* :func:`crowding_distance` — NSGA-II's crowding distance of a set (normalised objectives,
-  boundary points ``inf``); the crowding-weighted guide choice of MOPSO-CD
-  (:func:`guide_probabilities`) draws isolated archive members more often.
+* :func:`crowding_distance` — NSGA-II's crowding distance of a set (pymoo's, summed instead of
+  averaged over the objectives; boundary points ``inf``); the crowding-weighted guide choice of
+  MOPSO-CD (:func:`guide_probabilities`) draws isolated archive members more often.
 * :func:`isolation` — the distance of each query point to its nearest archive member (other than
   an exact copy of itself), in objective space normalised by the archive's ranges; the
   ``on_tie="crowding"`` greedy selection prefers the more isolated of two mutually non-dominated
   solutions.
 
-Neither function modifies its input (unlike pymoo's compiled crowding measures); constant
-objectives and ties at the maxima are handled (a zero range counts as 1).
+No function modifies its input (some of pymoo's crowding measures normalise theirs in place,
+so pymoo's is called on a copy); constant objectives and ties at the maxima are handled.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from pymoo.operators.survival.rank_and_crowding.metrics import calc_crowding_distance
 
 
 def _ranges(F: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -24,7 +25,11 @@ def _ranges(F: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def crowding_distance(F: np.ndarray) -> np.ndarray:
-    """NSGA-II crowding distance of each row of ``F`` (``inf`` at each objective's extremes).
+    """NSGA-II crowding distance of each row of ``F``, summed over the objectives.
+
+    pymoo's ``calc_crowding_distance`` (the mean over the objectives) times ``n_obj``, called on
+    a copy of ``F``. Each objective's first and last row in stable sorted order is a boundary
+    point (``inf``); a constant objective adds nothing, not even at its extremes.
 
     Parameters
     ----------
@@ -36,19 +41,17 @@ def crowding_distance(F: np.ndarray) -> np.ndarray:
     ndarray, shape (n,)
         Sum over the objectives of the normalised gap between each point's two neighbours;
         with ``n <= 2`` every point is a boundary point (``inf``).
+
+    Examples
+    --------
+    >>> crowding_distance([[0.0, 4.0], [1.0, 2.0], [3.0, 1.0], [4.0, 0.0]])
+    array([ inf, 1.5 , 1.25,  inf])
     """
-    F = np.atleast_2d(np.asarray(F, dtype=float))
-    n, m = F.shape
+    F = np.atleast_2d(np.array(F, dtype=float))
+    n, n_obj = F.shape
     if n <= 2:
         return np.full(n, np.inf)
-    _, span = _ranges(F)
-    order = np.argsort(F, axis=0, kind="stable")
-    S = np.take_along_axis(F, order, axis=0) / span
-    gap = np.full((n, m), np.inf)
-    gap[1:-1] = S[2:] - S[:-2]
-    cd = np.zeros((n, m))
-    np.put_along_axis(cd, order, gap, axis=0)
-    return cd.sum(axis=1)
+    return calc_crowding_distance(F) * n_obj
 
 
 def guide_probabilities(F: np.ndarray) -> np.ndarray:

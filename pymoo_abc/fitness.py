@@ -1,4 +1,6 @@
-"""Fitness of the food sources (Eq. 5) and the onlookers' roulette (Eq. 7).
+"""Fitness of the food sources and the onlookers' roulette.
+
+The fitness is Eq. 5 of the paper and the roulette Eq. 7.
 
 Weighted-sum mode: the cost of a feasible source is Eq. 9's ``f = sum_m w_m f_m``; its fitness is
 Eq. 5, ``1 / (1 + f)`` for ``f >= 0`` and ``1 + |f|`` otherwise. An infeasible source gets
@@ -26,7 +28,7 @@ from pymoo_abc.violation import mark_invalid
 
 
 def abc_fitness(cost: np.ndarray) -> np.ndarray:
-    """Eq. 5: ``1 / (1 + f)`` if ``f >= 0`` else ``1 + |f|`` (element-wise)."""
+    """``1 / (1 + f)`` if ``f >= 0`` else ``1 + |f|``, element-wise: Eq. 5 of the paper."""
     cost = np.asarray(cost, dtype=float)
     return np.where(cost >= 0, 1.0 / (1.0 + np.abs(cost)), 1.0 + np.abs(cost))
 
@@ -68,12 +70,12 @@ def pareto_rank(F: np.ndarray, CV: np.ndarray) -> np.ndarray:
 
 
 def pareto_fitness(F: np.ndarray, CV: np.ndarray) -> np.ndarray:
-    """Fitness in the Pareto mode: Eq. 5 of the constraint-domination rank."""
+    """Fitness in the Pareto mode: Eq. 5 applied to the constraint-domination rank."""
     return abc_fitness(pareto_rank(F, CV))
 
 
 def roulette(fitness: np.ndarray, n: int, random_state: np.random.Generator) -> np.ndarray:
-    """Eq. 7: draw ``n`` source indices with probability ``p_i = fit_i / sum_j fit_j``.
+    """Draw ``n`` source indices with probability ``p_i = fit_i / sum_j fit_j`` (Eq. 7).
 
     Parameters
     ----------

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from pymoo_abc.validation import check_choice
 from pymoo_abc.violation import mark_invalid
 
 TIE_POLICIES = ("keep", "replace", "random", "crowding")
@@ -87,8 +88,7 @@ def greedy_replace(
     ndarray of bool, shape (n,)
         ``True`` where the candidate takes the parent's place.
     """
-    if on_tie not in TIE_POLICIES:
-        raise ValueError(f"on_tie: expected one of {TIE_POLICIES}, got {on_tie!r}")
+    check_choice("on_tie", on_tie, TIE_POLICIES)
     F_parent, CV_parent = mark_invalid(F_parent, CV_parent)
     F_cand, CV_cand = mark_invalid(F_cand, CV_cand)
     # the relation of constraint_domination, in fewer passes: of two feasible rows the

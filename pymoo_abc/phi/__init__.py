@@ -1,4 +1,8 @@
-"""Coefficient rules for the ABC search equation (Eq. 6), one module per rule."""
+"""Coefficient rules for the ABC search equation, one module per rule.
+
+The search equation is Eq. 6 of the paper; :data:`RULES` maps the names of ``AMOABC(phi=...)``
+to the rules.
+"""
 
 from __future__ import annotations
 

@@ -1,4 +1,6 @@
-"""The classic ABC coefficient (Karaboga 2005; Eq. 6 of the paper).
+"""The classic ABC coefficient of Karaboga (2005), drawn uniformly from ``[-1, 1]``.
+
+It is the coefficient of Eq. 6 of the paper:
 
 .. math:: \\phi_{ij} \\sim U[-1, 1]
 """
@@ -13,7 +15,10 @@ from pymoo_abc.phi.base import PhiRule
 
 
 class ClassicPhi(PhiRule):
-    """``phi_ij ~ U[-1, 1]``, drawn independently for every move and dimension (Eq. 6)."""
+    """``phi_ij ~ U[-1, 1]``, drawn independently for every move and dimension.
+
+    The classic coefficient of the search equation, Eq. 6 of the paper.
+    """
 
     name = "abc"
 

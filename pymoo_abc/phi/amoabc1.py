@@ -1,8 +1,10 @@
-"""AMOABC1, Eq. 10 of the paper.
+"""AMOABC1: the classic coefficient at half the step, ``U[-0.5, 0.5]``.
+
+Eq. 10 of the paper:
 
 .. math:: \\phi_{ij} = (b - a)\\,\\mathrm{rand}(0, 1) + a, \\quad a = -0.5,\\ b = 0.5
 
-i.e. ``phi_ij ~ U[-0.5, 0.5]``: the classic coefficient with half the step size.
+i.e. ``phi_ij ~ U[-0.5, 0.5]``.
 """
 
 from __future__ import annotations
@@ -15,7 +17,9 @@ from pymoo_abc.phi.base import PhiRule
 
 
 class AMOABC1Phi(PhiRule):
-    """``phi_ij = (b - a) * U(0, 1) + a`` with ``a = -0.5, b = 0.5`` (Eq. 10).
+    """``phi_ij = (b - a) * U(0, 1) + a`` with ``a = -0.5`` and ``b = 0.5``.
+
+    The rule of Eq. 10 of the paper.
 
     Parameters
     ----------

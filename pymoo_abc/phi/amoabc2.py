@@ -1,4 +1,6 @@
-"""AMOABC2, Eq. 11 of the paper.
+"""AMOABC2: the classic coefficient scaled by the progress of the run.
+
+Eq. 11 of the paper:
 
 .. math:: \\phi_{ij} = \\phi^0_{ij} \\cdot
    \\frac{\\mathrm{iteration}}{\\mathrm{maximum\\ iteration}}, \\quad \\phi^0_{ij} \\sim U[-1, 1]
@@ -24,7 +26,10 @@ from pymoo_abc.phi.base import PhiRule
 
 
 class AMOABC2Phi(PhiRule):
-    """``phi_ij = U[-1, 1] * iteration / max_iteration`` (Eq. 11)."""
+    """``phi_ij = U[-1, 1] * iteration / max_iteration``: steps that grow over the run.
+
+    The rule of Eq. 11 of the paper.
+    """
 
     name = "amoabc2"
 

@@ -1,4 +1,6 @@
-"""AMOABC3, Eqs. 12-13 of the paper, exactly as written.
+"""AMOABC3: one coefficient for the whole colony, from its total fitness.
+
+Eqs. 12-13 of the paper, exactly as written:
 
 .. math::
    G = \\exp\\Big(-\\sum_{i=1}^{n} \\mathrm{fitness}(i)\\Big), \\qquad \\phi_{ij} = 2G - 1
@@ -20,7 +22,10 @@ from pymoo_abc.phi.base import PhiRule
 
 
 class AMOABC3Phi(PhiRule):
-    """``phi_ij = 2 exp(-sum_i fitness_i) - 1`` for every bee and dimension (Eqs. 12-13)."""
+    """``phi_ij = 2 exp(-sum_i fitness_i) - 1`` for every bee and dimension.
+
+    The rule of Eqs. 12-13 of the paper.
+    """
 
     name = "amoabc3"
     needs_fitness = True

@@ -1,7 +1,7 @@
-"""The interface shared by every coefficient rule of the search equation (Eq. 6).
+"""The interface shared by every coefficient rule of the search equation.
 
-A rule draws the coefficients ``phi_ij`` of ``v_ij = x_ij + phi_ij (x_ij - x_kj)`` for one batch
-of moves. It is called as ``rule(algorithm, shape)`` and returns an array broadcastable to
+A rule draws the coefficients ``phi_ij`` of Eq. 6, ``v_ij = x_ij + phi_ij (x_ij - x_kj)``, for
+one batch of moves. It is called as ``rule(algorithm, shape)`` and returns an array broadcastable to
 ``shape`` (``(n_moves, n_var)``); all randomness comes from ``algorithm.random_state``.
 """
 
@@ -14,7 +14,7 @@ import numpy as np
 
 
 class PhiRule:
-    """Base class of the coefficient rules of Eq. 6.
+    """Base class of the coefficient rules of the search equation.
 
     Subclasses implement :meth:`__call__`; :meth:`setup` is called once per run (from
     ``AMOABC._setup``) and may raise ``ValueError`` when the run cannot support the rule.

@@ -189,8 +189,42 @@ def test_history_callback_and_verbose(capsys):
     assert len(res.history) == cb.n == res.algorithm.n_gen - 1  # pymoo counts one ahead
     assert all(0 < s <= 100 for s in cb.sizes)
     out = capsys.readouterr().out
-    assert "n_arch" in out and "n_aband" in out and "igd" in out
+    header = next(line for line in out.splitlines() if "n_gen" in line).split("|")
+    assert [c.strip() for c in header] == ["n_gen", "n_eval", "n_nds", "igd", "gd", "hv", "n_aband"]
     assert any(h.n_abandoned > 0 for h in res.history)  # limit=5 makes scouts fire
+
+
+def _columns(out):
+    lines = out.splitlines()
+    i = next(i for i, line in enumerate(lines) if "n_gen" in line)
+    names = [c.strip() for c in lines[i].split("|")]
+    rows = [[c.strip() for c in line.split("|")] for line in lines[i + 2:] if "|" in line]
+    return names, rows
+
+
+def test_verbose_n_nds_is_the_archive_size(capsys):
+    sizes = []
+
+    class Size(Callback):
+        def notify(self, algorithm):
+            sizes.append(len(algorithm.pareto_archive))
+
+    minimize(get_problem("zdt1"), AMOABC(n_sources=10), ("n_eval", 300), seed=1,
+             callback=Size(), verbose=True)
+    names, rows = _columns(capsys.readouterr().out)
+    assert "n_arch" not in names
+    assert [int(r[names.index("n_nds")]) for r in rows] == sizes
+
+
+@pytest.mark.parametrize("problem, constrained", [("sphere", False), ("g1", True)])
+def test_verbose_single_objective_shows_pymoos_columns(capsys, problem, constrained):
+    res = minimize(get_problem(problem), AMOABC(n_sources=10), ("n_eval", 300), seed=1,
+                   verbose=True)
+    names, rows = _columns(capsys.readouterr().out)
+    want = ["n_gen", "n_eval"] + (["cv_min", "cv_avg"] if constrained else [])
+    assert names == want + ["f_avg", "f_min", "f_gap", "n_aband"]
+    assert float(rows[-1][names.index("f_min")]) == pytest.approx(float(res.F[0]), rel=1e-5)
+    assert not {"n_nds", "igd", "hv"} & set(names)
 
 
 def test_scouts_are_bounded_by_n_scouts():
@@ -213,6 +247,13 @@ def test_infeasible_only_problem_reports_least_infeasible():
 
     res = minimize(Impossible(), AMOABC(), ("n_eval", 600), seed=1, return_least_infeasible=True)
     assert len(np.atleast_2d(res.X)) == 1 and res.CV[0] < 1.2
+    # the archive holds it, and the default reports nothing, as for every pymoo algorithm
+    arch = res.algorithm.pareto_archive
+    assert len(arch) == 1 and not arch.feasible
+    assert np.array_equal(np.atleast_2d(res.X), arch.X)
+    res = minimize(Impossible(), AMOABC(), ("n_eval", 600), seed=1)
+    assert res.X is None and res.F is None and res.opt is None
+    assert len(res.algorithm.pareto_archive) == 1
 
 
 # ---------------------------------------------------------------- bad arguments
@@ -246,13 +287,32 @@ def test_bad_values(kwargs, name):
         AMOABC(**kwargs)
 
 
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"n_sources": 3.0}, "n_sources must be an integer >= 2, got 3.0"),
+        ({"n_scouts": True}, "n_scouts must be an integer >= 0, got True"),
+        ({"n_initial": 10}, "n_initial must be an integer >= 25, got 10"),
+        ({"segment_rate": 1.5}, "segment_rate must be a finite number >= 0 and <= 1, got 1.5"),
+        ({"guidance": float("inf")}, "guidance must be a finite number >= 0, got inf"),
+        ({"dim_rate": "many"}, "dim_rate must be a finite number >= 0 and <= 1 or 'auto'"),
+        ({"repair": "wrap"}, "repair must be one of 'clip', 'random', 'reflect', got 'wrap'"),
+        ({"weights": [0.5, 0.6]}, "weights must sum to 1"),
+    ],
+)
+def test_bad_values_name_the_culprit_in_one_wording(kwargs, message):
+    with pytest.raises(ValueError) as err:
+        AMOABC(**kwargs)
+    assert str(err.value).startswith(message)
+
+
 def test_unknown_keyword():
     with pytest.raises(TypeError, match="pop_size"):
         AMOABC(pop_size=10)
 
 
 def test_bad_values_at_setup():
-    with pytest.raises(ValueError, match="weights: expected 2"):
+    with pytest.raises(ValueError, match="weights must hold 2 values"):
         minimize(get_problem("zdt1"), AMOABC(weights=[0.2, 0.3, 0.5]), ("n_eval", 100))
     with pytest.raises(ValueError, match="sampling"):
         minimize(get_problem("zdt1"), AMOABC(sampling=np.full((3, 30), 0.5)), ("n_eval", 100))

@@ -6,8 +6,15 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from pymoo.core.population import Population
+from pymoo.util.dominator import Dominator
 
-from pymoo_abc.archive import ParetoArchive, select_archive, truncate, update_archive
+from pymoo_abc.archive import (
+    ParetoArchive,
+    _weakly_dominates,
+    select_archive,
+    truncate,
+    update_archive,
+)
 
 
 def dominated_rows(F):
@@ -64,6 +71,21 @@ def test_incremental_archive_matches_invariants(pool, n_batches):
         assert not dominated_rows(arch.F).any()
         assert len(np.unique(arch.F, axis=0)) == len(arch.F)
         assert np.array_equal(arch.pop.get("F"), arch.F)
+
+
+@settings(max_examples=60, deadline=None)
+@given(pools(), st.integers(1, 20))
+def test_weak_dominance_is_pymoos_dominance_plus_equality(pool, n_other):
+    F = pool[0]
+    Q = F[::-1][:n_other]  # rows shared with F, so ties and duplicates across the two
+    le = _weakly_dominates(F, Q)
+    M = Dominator.calc_domination_matrix(F, Q)  # 1: F[i] dominates Q[j]; -1: the reverse
+    equal = (F[:, None, :] == Q[None, :, :]).all(axis=2)
+    ge = _weakly_dominates(Q, F).T
+    assert np.array_equal(le & ~equal, M == 1)
+    assert np.array_equal(ge & ~equal, M == -1)
+    assert np.array_equal(le & ge, equal)
+    assert np.array_equal(_weakly_dominates(F), _weakly_dominates(F, F))
 
 
 def test_truncation_keeps_extremes_and_spreads():

@@ -4,6 +4,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
+from pymoo.operators.survival.rank_and_crowding.metrics import calc_crowding_distance
 
 from pymoo_abc.diversity import crowding_distance, guide_probabilities, isolation
 
@@ -14,6 +15,44 @@ def test_crowding_distance_known_values():
     assert np.isinf(cd[0]) and np.isinf(cd[3])
     # point 1: gaps (3 - 0) / 4 and (4 - 1) / 4; point 2: (4 - 1) / 4 and (2 - 0) / 4
     assert np.allclose(cd[1:3], [1.5, 1.25])
+
+
+def _reference_crowding(F):
+    """NSGA-II's crowding distance, summed over the objectives, spelled out per objective."""
+    n, m = F.shape
+    cd = np.zeros(n)
+    for k in range(m):
+        order = np.argsort(F[:, k], kind="stable")
+        span = F[order[-1], k] - F[order[0], k]
+        if span == 0:
+            continue  # a constant objective adds nothing, not even at its extremes
+        cd[order[[0, -1]]] = np.inf
+        cd[order[1:-1]] += (F[order[2:], k] - F[order[:-2], k]) / span
+    return cd
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    arrays(float, st.tuples(st.integers(3, 15), st.integers(1, 4)),
+           elements=st.integers(0, 4).map(float))
+)
+def test_crowding_distance_is_pymoos_times_n_obj_with_ties_and_duplicates(F):
+    # a coarse grid: ties, duplicate rows, shared maxima and constant columns
+    before = F.copy()
+    cd = crowding_distance(F)
+    assert np.array_equal(F, before)
+    assert np.allclose(cd, calc_crowding_distance(F.copy()) * F.shape[1], rtol=1e-12)
+    assert np.allclose(cd, _reference_crowding(F), rtol=1e-12)
+
+
+def test_crowding_distance_of_duplicates_and_ties():
+    # duplicates sit next to each other in the sorted order: each is one neighbour of the other
+    F = np.array([[0.0, 2.0], [1.0, 1.0], [1.0, 1.0], [2.0, 0.0]])
+    cd = crowding_distance(F)
+    assert np.isinf(cd[[0, 3]]).all() and np.allclose(cd[1:3], [1.0, 1.0])
+    # a tie on the maximum: only the last of the tied rows in stable order is the boundary
+    G = np.array([[0.0, 1.0], [1.0, 0.5], [1.0, 0.0]])
+    assert crowding_distance(G)[2] == np.inf and np.isfinite(crowding_distance(G)[1])
 
 
 def test_crowding_distance_small_sets_are_all_boundary():
