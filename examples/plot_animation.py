@@ -22,10 +22,11 @@ from PIL import Image
 
 from problems import animate, load_arena, shortest_path
 from problems.geometry import min_sync_distance
+from problems.trajectory import polyline_lengths
 
 arena = load_arena("case3")
 paths = [shortest_path(arena, i)[1] for i in range(arena.n_robots)]
-lengths = [float(np.linalg.norm(np.diff(p, axis=0), axis=1).sum()) for p in paths]
+lengths = [float(polyline_lengths(p)) for p in paths]
 print("arrival times:", np.round(lengths, 3).tolist(), "-> makespan", round(max(lengths), 3))
 
 gif = animate(arena, paths, Path(tempfile.mkdtemp()) / "case3.gif", fps=10, speed=2.0, dpi=60)

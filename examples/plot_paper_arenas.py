@@ -80,7 +80,7 @@ for name, (arena, problem, res, best, exact) in solved.items():
 # no robot size, the shipped arenas use 0.1), which a point robot could achieve. But two of the
 # paper's case-3 lengths, its robots 4 and 5 (our robots 3 and 4: 10.889 and 12.571), are below
 # even the point-robot optimum around the tabled obstacles: those paths must clip obstacle
-# corners, or the coordinates were rounded. ``python -m problems.reference_table`` prints the
+# corners, or the coordinates were rounded. ``python docs/scripts/reference_table.py`` prints the
 # same comparison.
 #
 # The paths

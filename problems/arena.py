@@ -27,7 +27,8 @@ obstacles themselves.
 
 Why not ``polygon.buffer(r', quad_segs=8)``: GEOS rounds the number of chords of each corner
 fillet to the nearest integer, so a chord can span up to 1.5 x (pi / 16); at such corners the
-buffer cuts inside the exact disc sum (by about 0.04 % of ``r``), i.e. it is not conservative.
+buffer cuts inside the exact disc sum, i.e. it is not conservative (measured, with the command,
+in the docs page "How the defaults were chosen").
 
 The constraint of :class:`problems.problem.MultiRobotPathProblem` and
 :func:`problems.shortest_path.shortest_path` both use exactly :attr:`Arena.blocked`, the union of
@@ -47,6 +48,8 @@ from scipy.spatial import cKDTree
 from shapely.geometry import MultiPolygon, Polygon
 from shapely.ops import unary_union
 
+from .validation import check_number, format_point
+
 __all__ = ["Arena", "INFLATION_SIDES", "INFLATION_FACTOR", "MAX_COORDINATE", "inflate"]
 
 #: Number of sides of the regular polygon that circumscribes the robot disc.
@@ -57,10 +60,6 @@ _ANGLES = (2 * np.arange(INFLATION_SIDES) + 1) * np.pi / INFLATION_SIDES
 _UNIT_POLYGON = INFLATION_FACTOR * np.column_stack([np.cos(_ANGLES), np.sin(_ANGLES)])
 
 _FIELDS = ("bounds", "obstacles", "robots", "robot_radius", "clearance", "name", "metadata")
-
-
-def _fmt(p: Sequence[float]) -> str:
-    return f"({p[0]:g}, {p[1]:g})"
 
 
 #: Largest coordinate magnitude accepted for the bounds and the obstacle vertices.
@@ -95,23 +94,9 @@ def _kind(value: Any) -> str:
     return f"{type(value).__name__} {value!r}"
 
 
-def _finite_float(value: Any, what: str) -> float:
-    if isinstance(value, (bool, np.bool_, str, bytes)):
-        raise ValueError(f"{what} must be a number, got {_kind(value)}")
-    try:
-        out = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{what} must be a number, got {value!r}") from None
-    if not math.isfinite(out):
-        raise ValueError(f"{what} must be finite, got {out!r}")
-    return out
-
-
 def _length(value: Any, what: str, diagonal: float) -> float:
     """A finite length in ``[0, diagonal]`` (a larger radius or clearance leaves no room)."""
-    out = _finite_float(value, what)
-    if out < 0:
-        raise ValueError(f"{what} must be >= 0, got {out:g}")
+    out = check_number(what, value, low=0)
     if out > diagonal:
         raise ValueError(
             f"{what} must be at most the diagonal of the bounds ({diagonal:g}), got {out:g}"
@@ -178,6 +163,31 @@ def _parse_robots(robots: Any) -> np.ndarray:
     return r
 
 
+def _point_hits(
+    pts: np.ndarray,
+    bounds: tuple[float, float, float, float],
+    inflated: tuple[Polygon, ...],
+    blocked: Polygon | MultiPolygon,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per point: outside the bounds, lowest inflated obstacle containing it, inside a seam.
+
+    ``first`` is ``len(inflated)`` where no obstacle contains the point. For a point, "within
+    an obstacle" is "in the obstacle's open interior" (contains_properly), so one tree query
+    finds every (point, obstacle) hit, and one vectorised call tests the union.
+    """
+    xmin, ymin, xmax, ymax = bounds
+    x, y = pts[:, 0], pts[:, 1]
+    outside = ~((xmin <= x) & (x <= xmax) & (ymin <= y) & (y <= ymax))
+    first = np.full(len(pts), len(inflated), dtype=np.intp)
+    seam = np.zeros(len(pts), dtype=bool)
+    if inflated:
+        geoms = shapely.points(pts)
+        hit_pt, hit_ob = shapely.STRtree(inflated).query(geoms, predicate="within")
+        np.minimum.at(first, hit_pt, hit_ob)
+        seam = shapely.contains_properly(blocked, geoms)
+    return outside, first, seam
+
+
 def _check_points(
     r: np.ndarray,
     bounds: tuple[float, float, float, float],
@@ -191,48 +201,32 @@ def _check_points(
     then the target: inside the bounds, not in the open interior of an inflated obstacle (the
     lowest-numbered one is named), not in the open interior of their union.
     """
-    xmin, ymin, xmax, ymax = bounds
     n = len(r)
     finite = np.all(np.isfinite(r), axis=(1, 2))
     same = np.all(r[:, 0] == r[:, 1], axis=1)
-    pts = np.where(finite[:, None, None], r, xmin).reshape(-1, 2)  # [s0, t0, s1, t1, ...]
-    outside = ~(
-        (xmin <= pts[:, 0]) & (pts[:, 0] <= xmax) & (ymin <= pts[:, 1]) & (pts[:, 1] <= ymax)
-    )
-    first = np.full(2 * n, len(inflated), dtype=np.intp)
-    seam = np.zeros(2 * n, dtype=bool)
-    if inflated:
-        geoms = shapely.points(pts)
-        # for a point, "within an obstacle" is "in the obstacle's open interior"
-        # (contains_properly), so one tree query finds every (point, obstacle) hit
-        hit_pt, hit_ob = shapely.STRtree(inflated).query(geoms, predicate="within")
-        np.minimum.at(first, hit_pt, hit_ob)
-        seam = shapely.contains_properly(blocked, geoms)
+    pts = np.where(finite[:, None, None], r, bounds[0]).reshape(-1, 2)  # [s0, t0, s1, t1, ...]
+    outside, first, seam = _point_hits(pts, bounds, inflated, blocked)
     inside = first < len(inflated)
-    point_bad = (outside | inside | seam).reshape(n, 2)
-    bad = ~finite | same | point_bad.any(axis=1)
+    bad = ~finite | same | (outside | inside | seam).reshape(n, 2).any(axis=1)
     if not bad.any():
         return
     i = int(np.argmax(bad))
-    s, t = r[i]
     if not finite[i]:
         raise ValueError(f"robot {i}: start or target has a NaN or infinite coordinate")
     if same[i]:
-        raise ValueError(f"robot {i}: start equals target {_fmt(s)}")
-    for k, (label, p) in enumerate((("start", s), ("target", t))):
-        m = 2 * i + k
+        raise ValueError(f"robot {i}: start equals target {format_point(r[i, 0])}")
+    for k, label in enumerate(("start", "target")):
+        m, where = 2 * i + k, f"robot {i} {label} {format_point(r[i, k])}"
         if outside[m]:
-            raise ValueError(
-                f"robot {i} {label} {_fmt(p)} lies outside the bounds "
-                f"({xmin:g}, {ymin:g}, {xmax:g}, {ymax:g})"
-            )
+            box_ = ", ".join(f"{v:g}" for v in bounds)
+            raise ValueError(f"{where} lies outside the bounds ({box_})")
         if inside[m]:
             how = f" inflated by {inflation:g}" if inflation > 0 else ""
-            raise ValueError(f"robot {i} {label} {_fmt(p)} lies inside obstacle {first[m]}{how}")
+            raise ValueError(f"{where} lies inside obstacle {first[m]}{how}")
         if seam[m]:
             raise ValueError(
-                f"robot {i} {label} {_fmt(p)} lies inside the union of the inflated "
-                "obstacles (on a seam between overlapping obstacles)"
+                f"{where} lies inside the union of the inflated obstacles (on a seam between "
+                "overlapping obstacles)"
             )
 
 
@@ -263,7 +257,7 @@ def _check_separation(r: np.ndarray, min_separation: float) -> None:
         if found is None:
             continue
         i, j, d = found
-        p, q = _fmt(r[i, k]), _fmt(r[j, k])
+        p, q = format_point(r[i, k]), format_point(r[j, k])
         if d >= min_separation:  # d == 0 == min_separation: point robots on one spot
             raise ValueError(f"robots {i} and {j}: {label} {p} and {q} are the same point")
         raise ValueError(
@@ -336,6 +330,35 @@ def inflate(poly: Polygon, inflation: float) -> Polygon:
     hulls = shapely.convex_hull(shapely.multipoints(pts))
     out = unary_union([poly, *hulls])
     return shapely.orient_polygons(out)
+
+
+def _parse_label(name: Any, metadata: Any) -> dict[str, Any]:
+    """Check ``name`` (str or None) and ``metadata``; return a deep copy of the metadata."""
+    if name is not None and not isinstance(name, str):
+        raise ValueError(f"name must be a string or None, got {type(name).__name__}")
+    if metadata is None:
+        metadata = {}
+    if not isinstance(metadata, Mapping):
+        raise ValueError(f"metadata must be a mapping, got {type(metadata).__name__}")
+    _check_metadata(metadata)
+    return copy.deepcopy(dict(metadata))
+
+
+def _parse_obstacles(obstacles: Any) -> tuple[Polygon, ...]:
+    """Every obstacle as a valid CCW polygon (see :func:`_as_polygon`)."""
+    if isinstance(obstacles, (Polygon, MultiPolygon)):
+        raise ValueError("obstacles must be a sequence of polygons, not a single geometry")
+    return tuple(_as_polygon(o, j) for j, o in enumerate(obstacles))
+
+
+def _inflate_all(
+    polys: tuple[Polygon, ...], inflation: float
+) -> tuple[tuple[Polygon, ...], Polygon | MultiPolygon]:
+    """The inflated obstacles and their union (an empty polygon without obstacles)."""
+    inflated = tuple(inflate(p, inflation) for p in polys)
+    if not inflated:
+        return inflated, Polygon()
+    return inflated, shapely.orient_polygons(unary_union(inflated))
 
 
 def _polygon_edges(geom: Polygon | MultiPolygon) -> np.ndarray:
@@ -424,48 +447,31 @@ class Arena:
         name: str | None = None,
         metadata: Mapping[str, Any] | None = None,
     ) -> None:
-        set_ = object.__setattr__
-        # --- bounds -----------------------------------------------------------------------
-        xmin, ymin, xmax, ymax = _parse_bounds(bounds)
-        # --- scalars ----------------------------------------------------------------------
-        diagonal = math.hypot(xmax - xmin, ymax - ymin)
+        box_ = _parse_bounds(bounds)
+        diagonal = math.hypot(box_[2] - box_[0], box_[3] - box_[1])
         robot_radius = _length(robot_radius, "robot_radius", diagonal)
         clearance = _length(clearance, "clearance", diagonal)
-        if name is not None and not isinstance(name, str):
-            raise ValueError(f"name must be a string or None, got {type(name).__name__}")
-        if metadata is None:
-            metadata = {}
-        if not isinstance(metadata, Mapping):
-            raise ValueError(f"metadata must be a mapping, got {type(metadata).__name__}")
-        _check_metadata(metadata)
-        # --- obstacles --------------------------------------------------------------------
-        if isinstance(obstacles, (Polygon, MultiPolygon)):
-            raise ValueError("obstacles must be a sequence of polygons, not a single geometry")
-        polys = tuple(_as_polygon(o, j) for j, o in enumerate(obstacles))
-        inflation = robot_radius + clearance
-        inflated = tuple(inflate(p, inflation) for p in polys)
-        if inflated:
-            blocked = shapely.orient_polygons(unary_union(inflated))
-        else:
-            blocked = Polygon()
-        # --- robots -----------------------------------------------------------------------
+        metadata = _parse_label(name, metadata)
+        polys = _parse_obstacles(obstacles)
+        inflated, blocked = _inflate_all(polys, robot_radius + clearance)
         r = _parse_robots(robots)
-        _check_points(r, (xmin, ymin, xmax, ymax), inflated, blocked, inflation)
+        _check_points(r, box_, inflated, blocked, robot_radius + clearance)
         _check_separation(r, 2.0 * robot_radius + clearance)
         r.setflags(write=False)
         edges = _polygon_edges(blocked)
         edges.setflags(write=False)
-
-        set_(self, "_bounds", (xmin, ymin, xmax, ymax))
-        set_(self, "_obstacles", polys)
-        set_(self, "_robots", r)
-        set_(self, "_robot_radius", robot_radius)
-        set_(self, "_clearance", clearance)
-        set_(self, "_inflated", inflated)
-        set_(self, "_blocked", blocked)
-        set_(self, "_edges", edges)
-        set_(self, "_name", name)
-        set_(self, "_metadata", copy.deepcopy(dict(metadata)))
+        self.__dict__.update(
+            _bounds=box_,
+            _obstacles=polys,
+            _robots=r,
+            _robot_radius=robot_radius,
+            _clearance=clearance,
+            _inflated=inflated,
+            _blocked=blocked,
+            _edges=edges,
+            _name=name,
+            _metadata=metadata,
+        )
 
     # --- immutability ---------------------------------------------------------------------
     def __setattr__(self, key: str, value: Any) -> None:

@@ -5,7 +5,7 @@ File format
 One arena per TOML file (read with the standard library's :mod:`tomllib`). Numbers may be
 integers or floats, and nothing else: a string (``robot_radius = '0.1'``,
 ``bounds = ['0', '0', '10', '10']``) or a boolean where a number goes is an error naming the key
-and the type found. Example::
+and echoing the value found. Example::
 
     # Case study 1 of the paper.
     name = "case1"                      # optional; defaults to the file name without .toml

@@ -34,7 +34,8 @@ import numpy as np
 
 from .geometry import close_pairs, interior_length, prepare_edges
 from .sampling import ReferencePathSampling
-from .trajectory import arc_lengths
+from .trajectory import arc_lengths, polyline_lengths
+from .validation import check_int, check_number
 
 __all__ = ["DetourSampling", "detour_candidates", "meetings", "normals"]
 
@@ -138,9 +139,7 @@ def detour_candidates(
         D, Q = D[keep], Q[keep]
     if not len(Q):
         return []
-    seg = np.diff(Q, axis=1)
-    extra = np.hypot(seg[..., 0], seg[..., 1]).sum(axis=1)
-    order = np.argsort(extra, kind="stable")[:n_best]
+    order = np.argsort(polyline_lengths(Q), kind="stable")[:n_best]
     return [D[i] for i in order]
 
 
@@ -175,12 +174,8 @@ class DetourSampling(ReferencePathSampling):
 
     def __init__(self, sigma: float = 0.05, detour_fraction: float = 0.5, n_best: int = 8) -> None:
         super().__init__(sigma=sigma, fraction_exact=0.0)
-        if isinstance(detour_fraction, bool) or not 0.0 <= float(detour_fraction) <= 1.0:
-            raise ValueError(f"detour_fraction must lie in [0, 1], got {detour_fraction!r}")
-        if isinstance(n_best, bool) or not isinstance(n_best, (int, np.integer)) or n_best < 1:
-            raise ValueError(f"n_best must be an integer >= 1, got {n_best!r}")
-        self.detour_fraction = float(detour_fraction)
-        self.n_best = int(n_best)
+        self.detour_fraction = check_number("detour_fraction", detour_fraction, low=0, high=1)
+        self.n_best = check_int("n_best", n_best, low=1)
 
     def pools(self, problem: Any, ref: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
         """Per meeting with valid detours: robots ``(P,)`` and displacements ``(P, K, 2)``."""

@@ -24,7 +24,6 @@ Examples
 from __future__ import annotations
 
 import math
-from numbers import Integral, Real
 from typing import Any
 
 import numpy as np
@@ -32,6 +31,7 @@ from shapely.geometry import box
 
 from .arena import Arena
 from .shortest_path import shortest_path
+from .validation import check_choice, check_int, check_number
 
 __all__ = ["warehouse", "ring_swap", "PATTERNS", "CROWDED_METADATA"]
 
@@ -60,24 +60,6 @@ def check_arena(arena: Arena) -> Arena:
     for i in range(arena.n_robots):
         shortest_path(arena, i)  # raises if robot i has no path
     return arena
-
-
-def _count(value: Any, what: str, minimum: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, Integral):
-        raise ValueError(f"{what} must be an integer, got {type(value).__name__} {value!r}")
-    if value < minimum:
-        raise ValueError(f"{what} must be >= {minimum}, got {value}")
-    return int(value)
-
-
-def _positive(value: Any, what: str, *, allow_zero: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, Real):
-        raise ValueError(f"{what} must be a number, got {type(value).__name__} {value!r}")
-    out = float(value)
-    if not math.isfinite(out) or out < 0 or (out == 0 and not allow_zero):
-        need = ">= 0" if allow_zero else "> 0"
-        raise ValueError(f"{what} must be finite and {need}, got {out!r}")
-    return out
 
 
 def _derangement(rng: np.random.Generator, n: int) -> np.ndarray:
@@ -162,93 +144,129 @@ def warehouse(
     ValueError
         For a bad parameter; the message names it.
     """
-    n_robots = _count(n_robots, "n_robots", 1)
-    if not isinstance(pattern, str) or pattern not in PATTERNS:
-        raise ValueError(f"pattern must be one of {', '.join(PATTERNS)}, got {pattern!r}")
-    r = _positive(robot_radius, "robot_radius")
-    n_cols = _count(n_shelf_columns, "n_shelf_columns", 1)
-    length = _positive(shelf_length, "shelf_length")
-    depth = _positive(shelf_depth, "shelf_depth")
-    aisle = _positive(aisle, "aisle")
-    cross = _positive(cross_aisle, "cross_aisle")
-    seed = _count(seed, "seed", 0)
-    for value, what in ((aisle, "aisle"), (cross, "cross_aisle")):
-        if value < 4 * r:
-            raise ValueError(
-                f"{what} ({value:g}) must be at least 4 * robot_radius ({4 * r:g}) so that two "
-                "robots can pass each other"
-            )
-    if name is not None and not isinstance(name, str):
-        raise ValueError(f"name must be a string or None, got {type(name).__name__}")
-    n_v = min(2 * (n_cols - 1), n_robots // 5) if pattern == "cross" else 0
-    n_h = n_robots - n_v
-    n_aisles = max(1, math.ceil(n_h / 2))
+    params = _warehouse_params(
+        n_robots, pattern, robot_radius, n_shelf_columns, shelf_length, shelf_depth, aisle,
+        cross_aisle, seed,
+    )
+    _check_name(name)
+    n, r, n_cols = params["n_robots"], params["robot_radius"], params["n_shelf_columns"]
+    length, depth = params["shelf_length"], params["shelf_depth"]
+    aisle, cross = params["aisle"], params["cross_aisle"]
+    n_v = min(2 * (n_cols - 1), n // 5) if pattern == "cross" else 0
+    n_aisles = max(1, math.ceil((n - n_v) / 2))
     g = max(1.0, 4 * r)
     x0 = 3 * g  # left edge of the shelf block
-    block_w = n_cols * length + (n_cols - 1) * cross
-    width = 2 * x0 + block_w
+    width = 2 * x0 + (n_cols * length + (n_cols - 1) * cross)  # dock, shelf block, dock
     height = 2 * aisle + (n_aisles + 1) * depth + n_aisles * aisle
-    shelves = []
-    for row in range(n_aisles + 1):
-        y = aisle + row * (depth + aisle)
-        for col in range(n_cols):
-            x = x0 + col * (length + cross)
-            shelves.append(
-                _round([(x, y), (x + length, y), (x + length, y + depth), (x, y + depth)])
-            )
+    shelves = [
+        _round([(x, y), (x + length, y), (x + length, y + depth), (x, y + depth)])
+        for y in aisle + np.arange(n_aisles + 1) * (depth + aisle)
+        for x in x0 + np.arange(n_cols) * (length + cross)
+    ]
     y_k = aisle + depth + np.arange(n_aisles) * (depth + aisle) + aisle / 2
-    left_start, left_target, right_target, right_start = g, 2 * g, width - 2 * g, width - g
-    robots = []
+    docks = (g, 2 * g, width - 2 * g, width - g)  # left start, left target, right target/start
     if pattern == "swap":
-        for i in range(n_h):
-            y = y_k[i // 2]
-            if i % 2 == 0:
-                robots.append(((left_start, y), (right_target, y)))
-            else:
-                robots.append(((right_start, y), (left_target, y)))
+        robots = _swap_robots(n, y_k, docks)
     else:
-        rng = np.random.default_rng(seed)
-        n_left, n_right = n_aisles, n_h - n_aisles  # robots starting left / right
-        to_right = _derangement(rng, n_aisles)
-        to_left = _derangement(rng, n_aisles)[:n_right]
-        for k in range(n_left):
-            robots.append(((left_start, y_k[k]), (right_target, y_k[to_right[k]])))
-            if k < n_right:
-                robots.append(((right_start, y_k[k]), (left_target, y_k[to_left[k]])))
-        bottom, top = aisle / 2, height - aisle / 2
-        for v in range(n_v):
-            xc = x0 + (v // 2) * (length + cross) + length + cross / 2
-            if v % 2 == 0:
-                robots.append(((xc - cross / 4, bottom), (xc - cross / 4, top)))
-            else:
-                robots.append(((xc + cross / 4, top), (xc + cross / 4, bottom)))
-    params = {
-        "family": "warehouse",
-        "n_robots": n_robots,
-        "pattern": pattern,
-        "robot_radius": r,
-        "n_shelf_columns": n_cols,
-        "shelf_length": length,
-        "shelf_depth": depth,
-        "aisle": aisle,
-        "cross_aisle": cross,
-        "seed": seed,
-    }
+        robots = _aisle_cross_robots(n - n_v, y_k, docks, np.random.default_rng(params["seed"]))
+        lanes = x0 + (np.arange(n_v) // 2) * (length + cross) + length + cross / 2
+        robots += _vertical_robots(lanes, cross, aisle / 2, height - aisle / 2)
     arena = Arena(
         bounds=_round([0.0, 0.0, width, height]),
         obstacles=shelves,
         robots=[_round(rb) for rb in robots],
         robot_radius=r,
         clearance=0.0,
-        name=name if name is not None else f"warehouse_{pattern}{n_robots}",
+        name=name if name is not None else f"warehouse_{pattern}{n}",
         metadata={
             "source": f"generated by problems.generators.warehouse ({pattern}, "
-            f"{n_robots} robots, {len(shelves)} shelves)",
+            f"{n} robots, {len(shelves)} shelves)",
             "generator": params,
             **CROWDED_METADATA,
         },
     )
     return check_arena(arena)
+
+
+def _check_name(name: Any) -> None:
+    """Raise unless ``name`` is a string or None."""
+    if name is not None and not isinstance(name, str):
+        raise ValueError(f"name must be a string or None, got {type(name).__name__}")
+
+
+def _warehouse_params(
+    n_robots: Any,
+    pattern: Any,
+    robot_radius: Any,
+    n_shelf_columns: Any,
+    shelf_length: Any,
+    shelf_depth: Any,
+    aisle: Any,
+    cross_aisle: Any,
+    seed: Any,
+) -> dict[str, Any]:
+    """The checked parameters of :func:`warehouse`, as recorded in ``metadata["generator"]``."""
+    params = {
+        "family": "warehouse",
+        "n_robots": check_int("n_robots", n_robots, low=1),
+        "pattern": check_choice("pattern", pattern, PATTERNS),
+        "robot_radius": check_number("robot_radius", robot_radius, low=0, low_open=True),
+        "n_shelf_columns": check_int("n_shelf_columns", n_shelf_columns, low=1),
+        "shelf_length": check_number("shelf_length", shelf_length, low=0, low_open=True),
+        "shelf_depth": check_number("shelf_depth", shelf_depth, low=0, low_open=True),
+        "aisle": check_number("aisle", aisle, low=0, low_open=True),
+        "cross_aisle": check_number("cross_aisle", cross_aisle, low=0, low_open=True),
+        "seed": check_int("seed", seed, low=0),
+    }
+    r = params["robot_radius"]
+    for what in ("aisle", "cross_aisle"):
+        if params[what] < 4 * r:
+            raise ValueError(
+                f"{what} ({params[what]:g}) must be at least 4 * robot_radius ({4 * r:g}) so "
+                "that two robots can pass each other"
+            )
+    return params
+
+
+def _swap_robots(n: int, y_k: np.ndarray, docks: tuple[float, ...]) -> list:
+    """Robot ``2k`` left to right along aisle ``k``, robot ``2k + 1`` right to left."""
+    left_start, left_target, right_target, right_start = docks
+    robots = []
+    for i in range(n):
+        y = y_k[i // 2]
+        if i % 2 == 0:
+            robots.append(((left_start, y), (right_target, y)))
+        else:
+            robots.append(((right_start, y), (left_target, y)))
+    return robots
+
+
+def _vertical_robots(xc: np.ndarray, cross: float, bottom: float, top: float) -> list:
+    """Robot ``v`` up the left half (even ``v``) or down the right half of cross-aisle ``xc[v]``."""
+    robots = []
+    for v, x in enumerate(xc):
+        if v % 2 == 0:
+            robots.append(((x - cross / 4, bottom), (x - cross / 4, top)))
+        else:
+            robots.append(((x + cross / 4, top), (x + cross / 4, bottom)))
+    return robots
+
+
+def _aisle_cross_robots(
+    n_h: int, y_k: np.ndarray, docks: tuple[float, ...], rng: np.random.Generator
+) -> list:
+    """Dock-to-dock robots that change aisle: into ``perm[k]`` (left start), ``perm2[k]``."""
+    left_start, left_target, right_target, right_start = docks
+    n_aisles = len(y_k)
+    n_left, n_right = n_aisles, n_h - n_aisles  # robots starting left / right
+    to_right = _derangement(rng, n_aisles)
+    to_left = _derangement(rng, n_aisles)[:n_right]
+    robots = []
+    for k in range(n_left):
+        robots.append(((left_start, y_k[k]), (right_target, y_k[to_right[k]])))
+        if k < n_right:
+            robots.append(((right_start, y_k[k]), (left_target, y_k[to_left[k]])))
+    return robots
 
 
 def ring_swap(
@@ -293,12 +311,12 @@ def ring_swap(
     ValueError
         For a bad parameter; the message names it.
     """
-    n = _count(n_robots, "n_robots", 1)
-    r = _positive(robot_radius, "robot_radius")
+    n = check_int("n_robots", n_robots, low=1)
+    r = check_number("robot_radius", robot_radius, low=0, low_open=True)
     if radius is None:
         radius = max(4.0, 4 * r / math.sin(math.pi / n)) if n > 1 else 4.0
-    radius = _positive(radius, "radius")
-    hole = _positive(center_obstacle, "center_obstacle", allow_zero=True)
+    radius = check_number("radius", radius, low=0, low_open=True)
+    hole = check_number("center_obstacle", center_obstacle, low=0)
     if n > 1 and 2 * radius * math.sin(math.pi / n) < 2 * r:
         raise ValueError(
             f"radius ({radius:g}) is too small for {n} robots of radius {r:g}: neighbouring "
@@ -309,8 +327,7 @@ def ring_swap(
             f"center_obstacle ({hole:g}) must be smaller than radius - robot_radius "
             f"({radius - r:g})"
         )
-    if name is not None and not isinstance(name, str):
-        raise ValueError(f"name must be a string or None, got {type(name).__name__}")
+    _check_name(name)
     c = radius + 1.0 + r
     ang = 2 * np.pi * np.arange(n) / n + np.pi / n / 2
     starts = np.column_stack([c + radius * np.cos(ang), c + radius * np.sin(ang)])

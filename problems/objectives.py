@@ -71,6 +71,8 @@ class _Segments:
     def robot_lengths(self) -> np.ndarray:
         """Path length of every robot, shape (N, R)."""
         if self._robot_lengths is None:
+            # from the squared lengths that smoothness shares, not trajectory.segment_lengths:
+            # its hypot differs in the last bit, and seeded runs diverge on such ties
             self._robot_lengths = np.sqrt(self.dd).sum(axis=2)
         return self._robot_lengths
 

@@ -40,6 +40,7 @@ from .geometry import interior_length, prepare_edges, separation_shortfall
 from .objectives import OBJECTIVES
 from .objectives import evaluate as _objectives
 from .trajectory import arrival_times, schedule
+from .validation import check_choice, check_int, check_number
 
 __all__ = ["MultiRobotPathProblem", "TIMINGS", "CONFLICTS", "resolve_max_wait"]
 
@@ -60,11 +61,20 @@ def resolve_max_wait(arena: Arena, max_wait: float | None) -> float:
     if max_wait is None:
         xmin, ymin, xmax, ymax = arena.bounds
         return float(max(xmax - xmin, ymax - ymin))
-    if isinstance(max_wait, bool) or not isinstance(max_wait, (int, float, np.number)):
-        raise ValueError(f"max_wait must be a number > 0, got {max_wait!r}")
-    if not (np.isfinite(max_wait) and max_wait > 0):
-        raise ValueError(f"max_wait must be finite and > 0, got {max_wait!r}")
-    return float(max_wait)
+    return check_number("max_wait", max_wait, low=0, low_open=True)
+
+
+def _objective_names(objectives: str | Sequence[str]) -> tuple[str, ...]:
+    """The objective names as a tuple: at least one, all known, none repeated."""
+    names = (objectives,) if isinstance(objectives, str) else tuple(objectives)
+    if not names:
+        raise ValueError("objectives must name at least one objective")
+    unknown = [o for o in names if o not in OBJECTIVES]
+    if unknown:
+        raise ValueError(f"unknown objective(s) {unknown}; choose from {sorted(OBJECTIVES)}")
+    if len(set(names)) != len(names):
+        raise ValueError(f"objectives repeat a name: {list(names)}")
+    return names
 
 
 class MultiRobotPathProblem(Problem):
@@ -85,7 +95,8 @@ class MultiRobotPathProblem(Problem):
         Upper bound of every delay and wait; default the time to cross the map,
         ``max(xmax - xmin, ymax - ymin)``.
     conflicts : {"per_robot", "worst"}, default "per_robot"
-        Form of the separation constraint (see the module docstring).
+        Form of the separation constraint (see the module docstring); the per-robot form falls
+        with every conflict resolved (measured in the docs, "How the defaults were chosen").
 
     Attributes
     ----------
@@ -128,43 +139,26 @@ class MultiRobotPathProblem(Problem):
     ) -> None:
         if not isinstance(arena, Arena):
             raise ValueError(f"arena must be an Arena, got {type(arena).__name__}")
-        if isinstance(n_waypoints, bool) or not isinstance(n_waypoints, (int, np.integer)):
-            raise ValueError(f"n_waypoints must be an integer >= 1, got {n_waypoints!r}")
-        if n_waypoints < 1:
-            raise ValueError(f"n_waypoints must be >= 1, got {n_waypoints}")
-        names = (objectives,) if isinstance(objectives, str) else tuple(objectives)
-        if not names:
-            raise ValueError("objectives must name at least one objective")
-        unknown = [o for o in names if o not in OBJECTIVES]
-        if unknown:
-            raise ValueError(f"unknown objective(s) {unknown}; choose from {sorted(OBJECTIVES)}")
-        if len(set(names)) != len(names):
-            raise ValueError(f"objectives repeat a name: {list(names)}")
-        if timing not in TIMINGS:
-            raise ValueError(f"timing must be one of {TIMINGS}, got {timing!r}")
-        if conflicts not in CONFLICTS:
-            raise ValueError(f"conflicts must be one of {CONFLICTS}, got {conflicts!r}")
-        xmin, ymin, xmax, ymax = arena.bounds
-        max_wait = resolve_max_wait(arena, max_wait)
         self.arena = arena
-        self.n_waypoints = int(n_waypoints)
-        self.objectives = names
-        self.timing = timing
-        self.max_wait = max_wait
-        self.conflicts = conflicts
+        self.n_waypoints = check_int("n_waypoints", n_waypoints, low=1)
+        self.objectives = _objective_names(objectives)
+        self.timing = check_choice("timing", timing, TIMINGS)
+        self.conflicts = check_choice("conflicts", conflicts, CONFLICTS)
+        self.max_wait = resolve_max_wait(arena, max_wait)
         self._edges = prepare_edges(arena.edges)
         self._reference: np.ndarray | None = None
         n_rob = arena.n_robots
         self.n_path_var = n_rob * self.n_waypoints * 2
         n_time = {"none": 0, "departure": n_rob, "waits": n_rob * (1 + self.n_waypoints)}[timing]
+        xmin, ymin, xmax, ymax = arena.bounds
         xl = np.concatenate([np.tile([xmin, ymin], n_rob * self.n_waypoints), np.zeros(n_time)])
         xu = np.concatenate(
             [np.tile([xmax, ymax], n_rob * self.n_waypoints), np.full(n_time, self.max_wait)]
         )
-        n_sep = n_rob if conflicts == "per_robot" else 1
+        n_sep = n_rob if self.conflicts == "per_robot" else 1
         super().__init__(
             n_var=self.n_path_var + n_time,
-            n_obj=len(names),
+            n_obj=len(self.objectives),
             n_ieq_constr=n_rob + (n_sep if n_rob > 1 else 0),
             xl=xl,
             xu=xu,

@@ -24,7 +24,6 @@ other individual perturbs each interior waypoint with Gaussian noise of standard
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
@@ -32,6 +31,8 @@ from pymoo.core.sampling import Sampling
 
 from .arena import Arena
 from .shortest_path import shortest_path, visible
+from .trajectory import resample_polyline
+from .validation import check_int, check_number
 
 __all__ = ["ReferencePathSampling", "reference_waypoints", "merge_corners"]
 
@@ -81,6 +82,7 @@ def merge_corners(arena: Arena, path: np.ndarray, max_corners: int) -> np.ndarra
     numpy.ndarray
         Shape ``(k', 2)`` with ``k' <= k``, same start and target, never shorter than ``path``.
     """
+    max_corners = check_int("max_corners", max_corners, low=0)
     pts = np.asarray(path, dtype=float)
     xmin, ymin, xmax, ymax = arena.bounds
     while len(pts) - 2 > max_corners and len(pts) >= 4:
@@ -112,37 +114,19 @@ def reference_waypoints(path: np.ndarray, n_waypoints: int) -> np.ndarray:
     Returns
     -------
     numpy.ndarray
-        Shape ``(n_waypoints, 2)``. When ``n_waypoints >= k - 2`` every corner appears, in order,
-        and the polyline start-waypoints-target equals ``path`` geometrically; otherwise the
-        waypoints are equally spaced by arc length along ``path``.
+        Shape ``(n_waypoints, 2)``: the interior points of
+        :func:`problems.trajectory.resample_polyline` ``(path, n_waypoints + 2)``. When
+        ``n_waypoints >= k - 2`` every corner appears, in order, and the polyline
+        start-waypoints-target equals ``path`` geometrically; otherwise the waypoints are
+        equally spaced by arc length along ``path``.
 
     Raises
     ------
     ValueError
         For a malformed ``path`` or a negative ``n_waypoints``.
     """
-    path = np.asarray(path, dtype=float)
-    if path.ndim != 2 or path.shape[1] != 2 or len(path) < 2:
-        raise ValueError(f"path must have shape (k >= 2, 2), got {path.shape}")
-    if int(n_waypoints) != n_waypoints or n_waypoints < 0:
-        raise ValueError(f"n_waypoints must be a non-negative integer, got {n_waypoints!r}")
-    n_waypoints = int(n_waypoints)
-    seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
-    n_corners = len(path) - 2
-    if n_waypoints >= n_corners:
-        extra = np.zeros(len(seg), dtype=int)
-        for _ in range(n_waypoints - n_corners):
-            extra[np.argmax(seg / (extra + 1))] += 1
-        out = []
-        for j, m in enumerate(extra):
-            f = np.arange(1, m + 1)[:, None] / (m + 1)
-            out.append(path[j] + f * (path[j + 1] - path[j]))
-            if j < n_corners:
-                out.append(path[j + 1][None])
-        return np.concatenate(out, axis=0) if out else np.zeros((0, 2))
-    cum = np.concatenate([[0.0], np.cumsum(seg)])
-    s = cum[-1] * np.arange(1, n_waypoints + 1) / (n_waypoints + 1)
-    return np.column_stack([np.interp(s, cum, path[:, 0]), np.interp(s, cum, path[:, 1])])
+    n_waypoints = check_int("n_waypoints", n_waypoints, low=0)
+    return resample_polyline(path, n_waypoints + 2)[1:-1]
 
 
 class ReferencePathSampling(Sampling):
@@ -181,14 +165,8 @@ class ReferencePathSampling(Sampling):
 
     def __init__(self, sigma: float = 0.05, fraction_exact: float = 0.1) -> None:
         super().__init__()
-        sigma = float(sigma)
-        fraction_exact = float(fraction_exact)
-        if not math.isfinite(sigma) or sigma < 0:
-            raise ValueError(f"sigma must be a finite number >= 0, got {sigma!r}")
-        if not 0.0 <= fraction_exact <= 1.0:
-            raise ValueError(f"fraction_exact must lie in [0, 1], got {fraction_exact!r}")
-        self.sigma = sigma
-        self.fraction_exact = fraction_exact
+        self.sigma = check_number("sigma", sigma, low=0)
+        self.fraction_exact = check_number("fraction_exact", fraction_exact, low=0, high=1)
 
     def reference(self, problem: Any) -> np.ndarray:
         """Reference polylines of all robots, shape ``(n_robots, n_waypoints + 2, 2)``.

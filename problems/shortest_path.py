@@ -49,6 +49,8 @@ from scipy.sparse.csgraph import dijkstra
 from shapely.geometry import Polygon, box
 
 from .arena import Arena
+from .trajectory import polyline_lengths
+from .validation import check_int, format_point
 
 __all__ = ["shortest_path", "corner_vertices", "visible"]
 
@@ -393,12 +395,10 @@ def shortest_path(arena: Arena, i: int) -> tuple[float, np.ndarray]:
     See the module docstring for the method. Results are cached per arena; the returned array
     is a fresh copy.
     """
-    if isinstance(i, bool) or not isinstance(i, (int, np.integer)):
-        raise ValueError(f"robot index must be an integer, got {i!r}")
+    i = check_int("robot index", i)
     entry = _entry(arena)
-    if not 0 <= int(i) < arena.n_robots:
+    if not 0 <= i < arena.n_robots:
         raise ValueError(f"robot {i} does not exist: the arena has {arena.n_robots} robot(s)")
-    i = int(i)
     cached = entry["paths"].get(i)
     if cached is None:
         cached = _solve(arena, entry, i)
@@ -458,18 +458,13 @@ def _solve(arena: Arena, entry: dict[str, Any], i: int) -> tuple[float, np.ndarr
     dist, pred = dijkstra(graph, directed=False, indices=0, return_predecessors=True)
     if not np.isfinite(dist[1]):
         raise ValueError(
-            f"robot {i}: no collision-free path from start {_fmt(s)} to target {_fmt(t)} "
-            f"at inflation {arena.inflation:g} (robot_radius {arena.robot_radius:g} + "
-            f"clearance {arena.clearance:g})"
+            f"robot {i}: no collision-free path from start {format_point(s)} to target "
+            f"{format_point(t)} at inflation {arena.inflation:g} (robot_radius "
+            f"{arena.robot_radius:g} + clearance {arena.clearance:g})"
         )
     nodes = [1]
     while nodes[-1] != 0:
         nodes.append(int(pred[nodes[-1]]))
     nodes.reverse()
     coords = np.array([s if k == 0 else t if k == 1 else V[k - 2] for k in nodes])
-    length = float(np.sum(np.linalg.norm(np.diff(coords, axis=0), axis=1)))
-    return length, coords
-
-
-def _fmt(p: np.ndarray) -> str:
-    return f"({p[0]:g}, {p[1]:g})"
+    return float(polyline_lengths(coords)), coords

@@ -12,21 +12,29 @@ and waits it returns the ``K`` points themselves with their arc lengths as times
 model: everyone leaves at ``t = 0``). Both forms are accepted by every function here and by
 :func:`problems.geometry.min_sync_distance`.
 
-Every function is vectorised over leading axes (individuals, robots).
+Every function is vectorised over leading axes (individuals, robots), except
+:func:`resample_polyline`, which puts a given number of points on one polyline.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from .validation import check_choice, check_int
+
 __all__ = [
+    "SPREADS",
     "arc_lengths",
     "arrival_times",
     "polyline_lengths",
     "positions_at",
+    "resample_polyline",
     "schedule",
     "segment_lengths",
 ]
+
+#: Rules of :func:`resample_polyline` for sharing spare points out over the segments.
+SPREADS = ("longest", "proportional")
 
 def segment_lengths(paths: np.ndarray) -> np.ndarray:
     """Lengths of the segments of polylines, ``(..., K, 2) -> (..., K - 1)``.
@@ -180,3 +188,90 @@ def positions_at(times: np.ndarray, points: np.ndarray, t: np.ndarray) -> np.nda
     out = np.empty_like(pos)
     out[:, order] = pos
     return out.reshape(lead + (n_q, 2))
+
+
+def resample_polyline(path: np.ndarray, n_points: int, *, spread: str = "longest") -> np.ndarray:
+    """A polyline of exactly ``n_points`` points that traces ``path`` from its start to its end.
+
+    With ``n_points >= len(path)`` every vertex of ``path`` is kept, in order, so the result is
+    ``path`` itself geometrically (same length, same feasibility). The ``n_points - len(path)``
+    spare points are shared out over the segments and spaced evenly inside each one. With fewer
+    points, they are equally spaced by arc length, start and end included (corners are cut).
+
+    Parameters
+    ----------
+    path : array_like, shape (k, 2)
+        The polyline, ``k >= 2``.
+    n_points : int
+        Number of points wanted, ``>= 2``.
+    spread : {"longest", "proportional"}, default "longest"
+        How spare points are shared out: ``"longest"`` gives each one in turn to the segment
+        whose pieces are currently longest (the first on ties); ``"proportional"`` shares them
+        in proportion to the segment lengths (largest remainder, the first on ties).
+
+    Returns
+    -------
+    ndarray, shape (n_points, 2)
+
+    Raises
+    ------
+    ValueError
+        For a malformed ``path``, ``n_points`` or ``spread``.
+
+    Examples
+    --------
+    >>> path = np.array([[0.0, 0.0], [3.0, 0.0], [3.0, 1.0]])
+    >>> resample_polyline(path, 5)
+    array([[0., 0.],
+           [1., 0.],
+           [2., 0.],
+           [3., 0.],
+           [3., 1.]])
+    >>> resample_polyline(path, 3, spread="proportional")
+    array([[0., 0.],
+           [3., 0.],
+           [3., 1.]])
+    >>> resample_polyline(path, 2)  # fewer points than vertices: the corner is cut
+    array([[0., 0.],
+           [3., 1.]])
+    """
+    x = np.asarray(path, dtype=float)
+    if x.ndim != 2 or x.shape[1] != 2 or len(x) < 2:
+        raise ValueError(f"path must have shape (k >= 2, 2), got {x.shape}")
+    n_points = check_int("n_points", n_points, low=2)
+    check_choice("spread", spread, SPREADS)
+    d = np.diff(x, axis=0)
+    # sqrt(dx^2 + dy^2) rather than segment_lengths' hypot: the two differ in the last bit, and
+    # the arc-length positions (hence every seeded start built on them) stay as they were
+    seg = np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])
+    spare = n_points - len(x)
+    if spare < 0:
+        cum = np.concatenate([[0.0], np.cumsum(seg)])
+        s = cum[-1] * np.arange(1, n_points - 1) / (n_points - 1)
+        inner = np.column_stack([np.interp(s, cum, x[:, 0]), np.interp(s, cum, x[:, 1])])
+        return np.concatenate([x[:1], inner, x[-1:]])
+    extra = _share(seg, spare, spread)
+    owner = np.repeat(np.arange(len(seg)), extra + 1)  # segment of every point but the last
+    first = np.cumsum(extra + 1) - (extra + 1)  # where each segment's start vertex goes
+    frac = (np.arange(len(owner)) - first[owner]) / (extra[owner] + 1)
+    out = np.empty((n_points, 2))
+    out[:-1] = x[owner] + frac[:, None] * d[owner]
+    out[first] = x[:-1]  # the vertices themselves, exactly
+    out[-1] = x[-1]
+    return out
+
+
+def _share(seg: np.ndarray, spare: int, spread: str) -> np.ndarray:
+    """How many of ``spare`` points each segment of lengths ``seg`` gets (see ``spread``)."""
+    if spread == "longest":
+        extra = np.zeros(len(seg), dtype=int)
+        for _ in range(spare):
+            extra[np.argmax(seg / (extra + 1))] += 1
+        return extra
+    total = seg.sum()
+    share = seg / total * spare if total > 0 else np.full(len(seg), spare / len(seg))
+    extra = np.floor(share).astype(int)
+    left = spare - int(extra.sum())
+    if left > 0:
+        extra[np.argsort(-(share - extra), kind="stable")[:left]] += 1
+    return extra

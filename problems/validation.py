@@ -2,7 +2,9 @@
 
 Every check names the argument, says what was expected and echoes what was given, e.g.
 ``n_waypoints must be an integer >= 1, got 3.0``. Booleans are never numbers here, and integral
-floats (``3.0``) are not integers: an integer argument takes ``int`` or ``numpy.integer``.
+floats (``3.0``) are not integers: an integer argument takes ``int`` or ``numpy.integer``. A
+0-d numpy array counts as the scalar it holds. :func:`format_point` writes a point the way every
+message of the package names one.
 """
 
 from __future__ import annotations
@@ -13,7 +15,14 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["check_choice", "check_int", "check_number"]
+__all__ = ["check_bool", "check_choice", "check_int", "check_number", "format_point"]
+
+
+def _scalar(value: Any) -> Any:
+    """The scalar a 0-d numpy array holds; anything else unchanged."""
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        return value[()]
+    return value
 
 
 def _interval(low: float | None, high: float | None, low_open: bool, high_open: bool) -> str:
@@ -37,6 +46,7 @@ def check_int(name: str, value: Any, low: int | None = None, high: int | None = 
     ...
     ValueError: n_waypoints must be an integer >= 1, got 3.0
     """
+    value = _scalar(value)
     bound = _interval(low, high, False, False)
     want = f"an integer {bound}".rstrip()
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, Integral):
@@ -69,6 +79,7 @@ def check_number(
     ...
     ValueError: sigma must be a finite number >= 0, got nan
     """
+    value = _scalar(value)
     bound = _interval(low, high, low_open, high_open)
     want = f"a finite number {bound}".rstrip()
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, Real):
@@ -84,6 +95,21 @@ def check_number(
     return out
 
 
+def check_bool(name: str, value: Any) -> bool:
+    """Return ``value`` as a ``bool`` (``True``/``False`` or ``numpy.bool_`` only), else raise.
+
+    Examples
+    --------
+    >>> check_bool("lanes", "yes")
+    Traceback (most recent call last):
+    ...
+    ValueError: lanes must be True or False, got 'yes'
+    """
+    if not isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name} must be True or False, got {value!r}")
+    return bool(value)
+
+
 def check_choice(name: str, value: Any, choices: Iterable[str]) -> str:
     """Return ``value`` if it is one of ``choices``, else raise ``ValueError`` listing them.
 
@@ -97,3 +123,14 @@ def check_choice(name: str, value: Any, choices: Iterable[str]) -> str:
         listed = ", ".join(repr(c) for c in options)
         raise ValueError(f"{name} must be one of {listed}, got {value!r}")
     return value
+
+
+def format_point(p: Any) -> str:
+    """A point ``(x, y)`` as messages name it, each coordinate in ``:g`` format.
+
+    Examples
+    --------
+    >>> format_point(np.array([1.0, 2.5]))
+    '(1, 2.5)'
+    """
+    return f"({p[0]:g}, {p[1]:g})"

@@ -20,29 +20,14 @@ import numpy as np
 from ..arena import Arena
 from ..problem import TIMINGS, resolve_max_wait
 from ..trajectory import polyline_lengths
-from ..validation import check_choice, check_int, check_number
+from ..validation import check_bool, check_choice, check_int, check_number
 from .detours import CORRIDOR_TRIGGER, TENT_AMPLITUDES, corridor_path, tent_stage
 from .lanes import LANE_TRIGGER, head_on, lane_replan
 from .plan import Plan, check_plan
 from .state import Choice, PlanState
 from .timing import wait_stage
 
-__all__ = ["best_candidate", "check_flag", "default_order", "plan_robot", "prioritized_plan"]
-
-
-def check_flag(name: str, value: object) -> bool:
-    """Return ``value`` as a ``bool``, or raise ``ValueError`` naming ``name``.
-
-    Examples
-    --------
-    >>> check_flag("lanes", "yes")
-    Traceback (most recent call last):
-    ...
-    ValueError: lanes must be True or False, got 'yes'
-    """
-    if not isinstance(value, (bool, np.bool_)):
-        raise ValueError(f"{name} must be True or False, got {value!r}")
-    return bool(value)
+__all__ = ["best_candidate", "default_order", "plan_robot", "prioritized_plan"]
 
 
 def prioritized_plan(
@@ -114,7 +99,7 @@ def prioritized_plan(
     max_restarts = check_int("max_restarts", max_restarts, low=0)
     max_wait = resolve_max_wait(arena, max_wait)
     detour_cost = check_number("detour_cost", detour_cost, low=0)
-    lanes = check_flag("lanes", lanes)
+    lanes = check_bool("lanes", lanes)
     if rng is not None and not isinstance(rng, np.random.Generator):
         raise ValueError(f"rng must be a numpy.random.Generator or None, got {type(rng).__name__}")
     state = PlanState(arena, n_waypoints, timing, float(max_wait), detour_cost, lanes)

@@ -9,10 +9,10 @@ import numpy as np
 from pymoo.core.sampling import Sampling
 
 from ..geometry import interior_length
-from ..validation import check_int, check_number
+from ..validation import check_bool, check_int, check_number
 from .cache import cached_plan
 from .plan import Plan
-from .planner import check_flag, prioritized_plan
+from .planner import prioritized_plan
 
 __all__ = ["FREE_TRIES", "PrioritizedSampling", "same_plan"]
 
@@ -102,8 +102,8 @@ class PrioritizedSampling(Sampling):
     ) -> None:
         super().__init__()
         self.trade_offs = _check_costs(trade_offs)
-        self.keep_free = check_flag("keep_free", keep_free)
-        self.lanes = check_flag("lanes", lanes)
+        self.keep_free = check_bool("keep_free", keep_free)
+        self.lanes = check_bool("lanes", lanes)
         self.sigma = check_number("sigma", sigma, low=0)
         self.fraction_exact = check_number("fraction_exact", fraction_exact, low=0, high=1)
         self.fraction_variants = check_number("fraction_variants", fraction_variants, low=0, high=1)

@@ -172,10 +172,10 @@ BAD = [
         "obstacle 0 has holes",
     ),
     ({"obstacles": [shapely.MultiPolygon([Polygon(SQUARE)])]}, "obstacle 0 is a MultiPolygon"),
-    ({"robot_radius": -0.1}, "robot_radius must be >= 0"),
-    ({"clearance": -1}, "clearance must be >= 0"),
-    ({"clearance": math.nan}, "clearance must be finite"),
-    ({"robot_radius": "big"}, "robot_radius must be a number"),
+    ({"robot_radius": -0.1}, r"^robot_radius must be a finite number >= 0, got -0.1$"),
+    ({"clearance": -1}, r"^clearance must be a finite number >= 0, got -1"),
+    ({"clearance": math.nan}, "clearance must be a finite number >= 0, got nan"),
+    ({"robot_radius": "big"}, "robot_radius must be a finite number >= 0, got 'big'"),
     ({"name": 3}, "name must be a string"),
     ({"metadata": [1]}, "metadata must be a mapping"),
 ]
@@ -293,9 +293,9 @@ def test_separation_check_scales_and_names_the_first_pair():
 @pytest.mark.parametrize(
     ("kw", "match"),
     [
-        ({"robot_radius": True}, "robot_radius must be a number, got bool True"),
-        ({"robot_radius": "0.1"}, "robot_radius must be a number, got str '0.1'"),
-        ({"clearance": np.bool_(False)}, "clearance must be a number, got bool"),
+        ({"robot_radius": True}, "robot_radius must be a finite number >= 0, got True"),
+        ({"robot_radius": "0.1"}, "robot_radius must be a finite number >= 0, got '0.1'"),
+        ({"clearance": np.bool_(False)}, "clearance must be a finite number >= 0, got "),
         ({"bounds": ["0", "0", "10", "10"]}, r"bounds must be 4 numbers .*got str '0'"),
         ({"bounds": np.array(["0", "0", "10", "10"])}, r"bounds must be 4 numbers .*got str"),
         ({"bounds": (0, 0, True, 10)}, r"bounds must be 4 numbers .*got bool True"),

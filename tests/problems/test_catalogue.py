@@ -1,14 +1,28 @@
-"""Tests for problems/catalogue.py and problems/generate_arenas.py."""
+"""Tests for problems/catalogue.py and docs/scripts/{generate_arenas,reference_table}.py."""
 
+import importlib.util
 import itertools
+from pathlib import Path
 
 import numpy as np
 import pytest
 from shapely.geometry import box
 
-from problems import generate_arenas
 from problems.arena import Arena
 from problems.catalogue import ARENA_DIR, list_arenas, load_arena, save_arena
+
+SCRIPTS = Path(__file__).resolve().parents[2] / "docs" / "scripts"
+
+
+def load_script(name):
+    """A maintenance script of docs/scripts/ (not part of the installed package), by path."""
+    spec = importlib.util.spec_from_file_location(name, SCRIPTS / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+generate_arenas = load_script("generate_arenas")
 
 PAPER = {
     # name: (bounds, n_robots, n_obstacles, objectives)
@@ -178,6 +192,26 @@ def test_generator_is_deterministic_and_matches_shipped(tmp_path):
         assert text == (ARENA_DIR / p.name).read_text()
 
 
+def test_scripts_are_not_in_the_package():
+    import problems
+
+    package = Path(problems.__file__).parent
+    for name in ("generate_arenas", "reference_table"):
+        assert not (package / f"{name}.py").exists()
+        assert (SCRIPTS / f"{name}.py").is_file()
+
+
+def test_reference_table(capsys):
+    table = load_script("reference_table")
+    rows = table.rows()
+    assert [r[:2] for r in rows[:2]] == [("case1", 0), ("case1", 1)]
+    for _, _, straight, r01, r0, paper in rows:
+        assert straight <= r0 + 1e-9 <= r01 + 2e-9 and paper > 0
+    table.main()
+    out = capsys.readouterr().out.splitlines()
+    assert out[0].startswith("| arena | robot (paper #) |") and len(out) == 2 + len(rows)
+
+
 # --- loose input (issue 9 item 11): real numbers, and the key and type found ----------------
 @pytest.mark.parametrize(
     ("old", "new", "match"),
@@ -188,17 +222,17 @@ def test_generator_is_deterministic_and_matches_shipped(tmp_path):
         (
             "bounds = [0, 0, 10, 10]",
             "bounds = [0, 0, 10, 10]\nrobot_radius = '0.1'",
-            "robot_radius must be a number, got str '0.1'",
+            "robot_radius must be a finite number >= 0, got '0.1'",
         ),
         (
             "bounds = [0, 0, 10, 10]",
             "bounds = [0, 0, 10, 10]\nrobot_radius = true",
-            "robot_radius must be a number, got bool True",
+            "robot_radius must be a finite number >= 0, got True",
         ),
         (
             "bounds = [0, 0, 10, 10]",
             "bounds = [0, 0, 10, 10]\nclearance = '0'",
-            "clearance must be a number, got str '0'",
+            "clearance must be a finite number >= 0, got '0'",
         ),
         (
             "bounds = [0, 0, 10, 10]",

@@ -84,9 +84,11 @@ def test_no_meetings_means_reference_and_perturbations():
 @pytest.mark.parametrize(
     ("kwargs", "name"),
     [
-        ({"detour_fraction": 1.5}, "detour_fraction"),
-        ({"n_best": 0}, "n_best"),
-        ({"sigma": -1}, "sigma"),
+        ({"detour_fraction": 1.5}, r"^detour_fraction must be a finite number >= 0 and <= 1"),
+        ({"detour_fraction": True}, "detour_fraction must be a finite number"),
+        ({"n_best": 0}, r"^n_best must be an integer >= 1, got 0$"),
+        ({"n_best": 2.0}, r"^n_best must be an integer >= 1, got 2.0$"),
+        ({"sigma": -1}, r"^sigma must be a finite number >= 0, got -1"),
     ],
 )
 def test_bad_arguments_name_the_parameter(kwargs, name):

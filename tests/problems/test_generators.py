@@ -1,6 +1,8 @@
 """Tests for problems/generators.py and the crowded catalogue instances."""
 
+import importlib.util
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -8,11 +10,16 @@ import shapely
 from scipy.spatial.distance import pdist
 from shapely.geometry import LineString, box
 
-from problems import generate_arenas
 from problems.arena import Arena
 from problems.catalogue import load_arena
 from problems.generators import check_arena, ring_swap, warehouse
 from problems.shortest_path import shortest_path
+
+# the maintenance script that writes the catalogue files, loaded by path (it is not installed)
+_SCRIPT = Path(__file__).resolve().parents[2] / "docs" / "scripts" / "generate_arenas.py"
+_SPEC = importlib.util.spec_from_file_location("generate_arenas", _SCRIPT)
+generate_arenas = importlib.util.module_from_spec(_SPEC)
+_SPEC.loader.exec_module(generate_arenas)
 
 CROWDED = {
     # name: (n_robots, robot_radius, pattern)
@@ -121,20 +128,22 @@ def test_warehouse_cross_seed():
 @pytest.mark.parametrize(
     ("kw", "error", "match"),
     [
-        ({"n_robots": 0}, ValueError, "n_robots must be >= 1"),
-        ({"n_robots": 2.5}, ValueError, "n_robots must be an integer, got float"),
-        ({"n_robots": True}, ValueError, "n_robots must be an integer, got bool"),
-        ({"robot_radius": 0}, ValueError, "robot_radius must be finite and > 0"),
-        ({"robot_radius": math.nan}, ValueError, "robot_radius must be finite"),
-        ({"robot_radius": "0.1"}, ValueError, "robot_radius must be a number, got str"),
+        ({"n_robots": 0}, ValueError, r"^n_robots must be an integer >= 1, got 0$"),
+        ({"n_robots": 2.5}, ValueError, r"^n_robots must be an integer >= 1, got 2.5$"),
+        ({"n_robots": 4.0}, ValueError, r"^n_robots must be an integer >= 1, got 4.0$"),
+        ({"n_robots": True}, ValueError, r"^n_robots must be an integer >= 1, got True$"),
+        ({"robot_radius": 0}, ValueError, r"^robot_radius must be a finite number > 0, got 0.0$"),
+        ({"robot_radius": math.nan}, ValueError, "robot_radius must be a finite number > 0"),
+        ({"robot_radius": "0.1"}, ValueError, "robot_radius must be a finite number > 0, got '"),
         ({"robot_radius": 0.4}, ValueError, r"aisle \(1.5\) must be at least 4 \* robot_radius"),
         ({"aisle": 0.3}, ValueError, r"aisle \(0.3\) must be at least"),
         ({"cross_aisle": 0.3}, ValueError, r"cross_aisle \(0.3\) must be at least"),
-        ({"pattern": "zigzag"}, ValueError, "pattern must be one of swap, cross, got 'zigzag'"),
-        ({"n_shelf_columns": 0}, ValueError, "n_shelf_columns must be >= 1"),
-        ({"shelf_length": -1}, ValueError, "shelf_length must be finite and > 0"),
-        ({"shelf_depth": math.inf}, ValueError, "shelf_depth must be finite"),
-        ({"seed": -1}, ValueError, "seed must be >= 0"),
+        ({"pattern": "zigzag"}, ValueError, "^pattern must be one of 'swap', 'cross', got 'zig"),
+        ({"n_shelf_columns": 0}, ValueError, "n_shelf_columns must be an integer >= 1, got 0"),
+        ({"shelf_length": -1}, ValueError, "shelf_length must be a finite number > 0, got -1"),
+        ({"shelf_depth": math.inf}, ValueError, "shelf_depth must be a finite number > 0"),
+        ({"seed": -1}, ValueError, "seed must be an integer >= 0, got -1"),
+        ({"seed": 1.0}, ValueError, "seed must be an integer >= 0, got 1.0"),
         ({"name": 3}, ValueError, "name must be a string"),
         ({"shelves": 3}, TypeError, "shelves"),
     ],
@@ -173,7 +182,7 @@ def test_ring_swap_center_obstacle_and_errors():
         ring_swap(6, radius=0.5, robot_radius=0.3)
     with pytest.raises(ValueError, match="center_obstacle .* must be smaller than"):
         ring_swap(6, radius=3.0, center_obstacle=3.0)
-    with pytest.raises(ValueError, match="center_obstacle must be finite and >= 0"):
+    with pytest.raises(ValueError, match="center_obstacle must be a finite number >= 0, got"):
         ring_swap(6, center_obstacle=-1.0)
     with pytest.raises(TypeError):
         ring_swap(6, seed=1)

@@ -69,10 +69,13 @@ def test_constructor_validation():
     arena = square_arena()
     with pytest.raises(ValueError, match=r"unknown objective\(s\) \['speed', 'fun'\]"):
         MultiRobotPathProblem(arena, objectives=("length", "speed", "fun"))
-    with pytest.raises(ValueError, match="n_waypoints must be >= 1"):
+    with pytest.raises(ValueError, match=r"^n_waypoints must be an integer >= 1, got 0$"):
         MultiRobotPathProblem(arena, n_waypoints=0)
-    with pytest.raises(ValueError, match="n_waypoints must be an integer"):
+    with pytest.raises(ValueError, match=r"^n_waypoints must be an integer >= 1, got 2.5$"):
         MultiRobotPathProblem(arena, n_waypoints=2.5)
+    with pytest.raises(ValueError, match=r"^n_waypoints must be an integer >= 1, got 3.0$"):
+        MultiRobotPathProblem(arena, n_waypoints=3.0)
+    assert MultiRobotPathProblem(arena, n_waypoints=np.int64(3)).n_waypoints == 3
     with pytest.raises(ValueError, match="at least one objective"):
         MultiRobotPathProblem(arena, objectives=())
     with pytest.raises(ValueError, match="repeat"):
@@ -237,13 +240,15 @@ def test_worst_pair_constraint_keeps_one_column():
 
 def test_timing_validation():
     arena = crossing_arena()
-    with pytest.raises(ValueError, match="timing must be one of"):
+    with pytest.raises(ValueError, match="^timing must be one of 'none', 'departure', 'waits'"):
         MultiRobotPathProblem(arena, timing="wait")
-    with pytest.raises(ValueError, match="max_wait must be finite and > 0"):
+    with pytest.raises(ValueError, match=r"^max_wait must be a finite number > 0, got inf$"):
         MultiRobotPathProblem(arena, timing="waits", max_wait=np.inf)
-    with pytest.raises(ValueError, match="max_wait must be a number"):
+    with pytest.raises(ValueError, match=r"^max_wait must be a finite number > 0, got 0.0$"):
+        MultiRobotPathProblem(arena, timing="waits", max_wait=0)
+    with pytest.raises(ValueError, match="^max_wait must be a finite number > 0, got '5'$"):
         MultiRobotPathProblem(arena, timing="waits", max_wait="5")
-    with pytest.raises(ValueError, match="conflicts must be one of"):
+    with pytest.raises(ValueError, match="^conflicts must be one of 'per_robot', 'worst'"):
         MultiRobotPathProblem(arena, conflicts="all")
     untimed = MultiRobotPathProblem(arena, n_waypoints=1)
     paths = untimed.decode(np.full(untimed.n_var, 5.0))

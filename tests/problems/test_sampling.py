@@ -64,10 +64,13 @@ def test_fewer_waypoints_than_corners_resamples_by_arc_length():
 def test_reference_waypoints_errors():
     with pytest.raises(ValueError, match="path must have shape"):
         reference_waypoints(np.zeros((1, 2)), 3)
-    with pytest.raises(ValueError, match="n_waypoints must be a non-negative integer"):
+    with pytest.raises(ValueError, match=r"^n_waypoints must be an integer >= 0, got -1$"):
         reference_waypoints(PATH, -1)
-    with pytest.raises(ValueError, match="n_waypoints must be a non-negative integer"):
+    with pytest.raises(ValueError, match=r"^n_waypoints must be an integer >= 0, got 2.5$"):
         reference_waypoints(PATH, 2.5)
+    # an integral float is not an integer (as for MultiRobotPathProblem's n_waypoints)
+    with pytest.raises(ValueError, match=r"^n_waypoints must be an integer >= 0, got 3.0$"):
+        reference_waypoints(PATH, 3.0)
 
 
 def test_sampling_exact_and_perturbed():
@@ -163,9 +166,11 @@ def test_fewer_waypoints_than_corners():
 @pytest.mark.parametrize(
     ("kw", "match"),
     [
-        ({"sigma": -0.1}, "sigma must be"),
-        ({"sigma": float("nan")}, "sigma must be"),
-        ({"fraction_exact": 1.5}, r"fraction_exact must lie in \[0, 1\]"),
+        ({"sigma": -0.1}, r"^sigma must be a finite number >= 0, got -0.1$"),
+        ({"sigma": float("nan")}, "sigma must be a finite number >= 0, got nan"),
+        ({"sigma": "0.1"}, "sigma must be a finite number >= 0, got '0.1'"),
+        ({"fraction_exact": 1.5}, r"^fraction_exact must be a finite number >= 0 and <= 1, got"),
+        ({"fraction_exact": True}, "fraction_exact must be a finite number"),
     ],
 )
 def test_parameter_errors(kw, match):

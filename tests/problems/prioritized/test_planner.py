@@ -7,7 +7,7 @@ import shapely
 from problems import MultiRobotPathProblem
 from problems.geometry import min_sync_distance
 from problems.prioritized import prioritized_plan
-from problems.prioritized.planner import check_flag, default_order
+from problems.prioritized.planner import default_order
 from problems.prioritized.state import PlanState
 from problems.trajectory import schedule
 
@@ -116,9 +116,3 @@ def test_bad_arena_and_unknown_keywords_raise(crossing):
         prioritized_plan("crossing", 4)
     with pytest.raises(TypeError):
         prioritized_plan(crossing, 4, colour="red")
-
-
-def test_check_flag_takes_booleans_only():
-    assert check_flag("lanes", np.bool_(True)) is True
-    with pytest.raises(ValueError, match="keep_free must be True or False, got 1"):
-        check_flag("keep_free", 1)

@@ -1,6 +1,7 @@
 """Print, per robot of the paper arenas, straight-line, exact shortest and paper lengths.
 
-Run ``python -m problems.reference_table``. Columns: the straight-line length; the exact
+A maintenance script, not part of the installed package: from the repository root, run
+``python docs/scripts/reference_table.py``. Columns: the straight-line length; the exact
 shortest collision-free length for the shipped arena (robot_radius 0.1, clearance 0); the
 same for point robots among the tabled polygons (radius 0, clearance 0); the paper's reported
 length (metadata ``paper_lengths``); and flags where the paper is below an optimum even after
@@ -13,8 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .catalogue import load_arena
-from .shortest_path import shortest_path
+from problems.catalogue import load_arena
+from problems.shortest_path import shortest_path
 
 __all__ = ["rows", "main"]
 
