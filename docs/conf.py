@@ -44,7 +44,7 @@ extensions = [
 ]
 
 templates_path = ["_templates"]
-exclude_patterns = ["_build", "Thumbs.db", ".DS_Store", "build.sh", "**/*.md5",
+exclude_patterns = ["_build", "Thumbs.db", ".DS_Store", "build.sh", "**/*.md5", "defaults_*.rst",
                     "auto_examples/*.ipynb", "auto_examples/*.py", "auto_examples/*.zip"]
 default_role = "obj"
 nitpicky = False

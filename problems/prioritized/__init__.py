@@ -29,7 +29,7 @@ the end, independently of the search, by :func:`check_plan`.
 
 :class:`PrioritizedSampling` (:mod:`.sampling`) offers the plan to any pymoo algorithm, with
 perturbations of it; its plans are cached (:mod:`.cache`). How the defaults were chosen:
-:doc:`/defaults_prioritized`.
+:ref:`defaults-prioritized`.
 
 Modules: :mod:`.plan` (the result and its check), :mod:`.state` (one planning run),
 :mod:`.distances` (the exact batched check), :mod:`.timing`, :mod:`.detours`, :mod:`.lanes`,

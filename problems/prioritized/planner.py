@@ -71,7 +71,7 @@ def prioritized_plan(
         Keep right (:mod:`problems.prioritized.lanes`): when a robot's best candidate costs
         more than :data:`~problems.prioritized.lanes.LANE_TRIGGER` separations, a planned
         robot it meets head-on may move to a lane beside it. False: plain prioritized
-        planning. Why lanes come after the detours: :doc:`/defaults_prioritized`.
+        planning. Why lanes come after the detours: :ref:`defaults-prioritized`.
     rng : numpy.random.Generator, optional
         Only for ``order="random"``.
 

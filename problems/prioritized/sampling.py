@@ -63,12 +63,12 @@ class PrioritizedSampling(Sampling):
     trade_offs : sequence of float, default (1.0, 8.0, 32.0)
         ``detour_cost`` of the extra plans in a timed model (each one more planning run),
         each ``>= 0``; ``()`` for none. Higher costs trade time for length
-        (:doc:`/defaults_prioritized`).
+        (:ref:`defaults-prioritized`).
     keep_free : bool, default False
         A perturbed robot whose polyline enters an (inflated) obstacle gets its waypoint noise
         halved, up to :data:`FREE_TRIES` tries, then keeps the plan's path (its timing noise
         stays). Off by default: it keeps most perturbed individuals out of the obstacles but
-        did not improve AMOABC's results (:doc:`/defaults_prioritized`).
+        did not improve AMOABC's results (:ref:`defaults-prioritized`).
 
     Raises
     ------

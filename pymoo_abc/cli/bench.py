@@ -16,11 +16,13 @@ import os
 import signal
 import sys
 from collections.abc import Iterable, Iterator
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from .errors import CliError
+from .options import MAX_N_EVAL, MAX_RUNS, MAX_SEEDS, MAX_WORKERS, BenchOptions, cpu_workers
 from .progress import Progress
 from .registry import get_algorithm_spec, get_problem_spec, is_arena_file
 from .run import Outcome, Task, run_task
@@ -35,14 +37,7 @@ from .store import (
     write_front,
 )
 
-#: Largest evaluation budget of one run.
-MAX_N_EVAL = 10**8
-#: Largest number of seeds per (problem, algorithm).
-MAX_SEEDS = 10**4
-#: Largest number of runs of one benchmark (problems x algorithms x seeds).
-MAX_RUNS = 10**5
-#: Largest number of local worker processes.
-MAX_WORKERS = 256
+__all__ = ["MAX_N_EVAL", "MAX_RUNS", "MAX_SEEDS", "MAX_WORKERS", "bench", "run_bench"]
 
 #: Exit status after Ctrl-C (128 + SIGINT, as a shell reports it).
 EXIT_INTERRUPTED = 130
@@ -208,27 +203,6 @@ def connect(scheduler, timeout: float = 10.0):
         raise CliError(f"cannot connect to Dask scheduler {scheduler}: {msg}") from None
 
 
-def check_limits(
-    n_runs: int, seeds: int, n_eval: int, workers: int | None, connect_timeout: float
-) -> None:
-    """Refuse numbers outside the command's ceilings (:data:`MAX_N_EVAL` etc.) with a CliError."""
-    if not 1 <= seeds <= MAX_SEEDS:
-        raise CliError(f"--seeds must be between 1 and {MAX_SEEDS}, got {seeds}")
-    if not 1 <= n_eval <= MAX_N_EVAL:
-        raise CliError(f"--n-eval must be between 1 and {MAX_N_EVAL}, got {n_eval}")
-    if workers is not None and not 1 <= workers <= MAX_WORKERS:
-        raise CliError(f"--workers must be between 1 and {MAX_WORKERS}, got {workers}")
-    if not (math.isfinite(connect_timeout) and connect_timeout > 0):
-        raise CliError(
-            f"--connect-timeout must be a positive number of seconds, got {connect_timeout}"
-        )
-    if n_runs > MAX_RUNS:
-        raise CliError(
-            f"{n_runs} runs planned (problems x algorithms x seeds); at most {MAX_RUNS} per "
-            "benchmark: split it into several --out directories"
-        )
-
-
 def bench(
     problems: Iterable[str],
     algorithms: Iterable[str],
@@ -243,7 +217,7 @@ def bench(
     connect_timeout: float = 10.0,
     sampling: str = "prioritized",
 ) -> int:
-    """Run (or resume) a benchmark and write its summary.
+    """Run (or resume) a benchmark and write its summary: :class:`BenchOptions` in keyword form.
 
     Parameters
     ----------
@@ -278,15 +252,21 @@ def bench(
         Exit status: 0; 1 when a run failed or was lost (the summary of the finished runs is
         written); 130 after Ctrl-C (finished runs kept).
     """
+    options = BenchOptions(
+        tuple(problems), tuple(algorithms), seeds, n_eval, out, workers, scheduler, progress,
+        checkpoints, connect_timeout, sampling,
+    )  # fmt: skip
+    return run_bench(options, stream)
+
+
+def run_bench(options: BenchOptions, stream=None) -> int:
+    """Run (or resume) the benchmark of ``options`` and write its summary (see :func:`bench`)."""
     stream = sys.stdout if stream is None else stream
-    problems, algorithms = list(dict.fromkeys(problems)), list(dict.fromkeys(algorithms))
-    total = len(problems) * len(algorithms) * seeds
-    check_limits(total, seeds, n_eval, workers, connect_timeout)
-    pspecs = [get_problem_spec(p, sampling=sampling) for p in problems]
-    aspecs = [get_algorithm_spec(a) for a in algorithms]
-    client = connect(scheduler, connect_timeout)  # fail before anything is written
-    own_client = client is not scheduler
-    out = Path(out)
+    pspecs = [get_problem_spec(p, sampling=options.sampling) for p in options.problems]
+    aspecs = [get_algorithm_spec(a) for a in options.algorithms]
+    client = connect(options.scheduler, options.connect_timeout)  # fail before any write
+    own_client = client is not options.scheduler
+    out = options.out
     try:
         for sub in ("", "fronts", "history"):
             (out / sub).mkdir(parents=True, exist_ok=True)
@@ -296,10 +276,7 @@ def bench(
 
     try:
         with exclusive(out):
-            return _bench(
-                pspecs, aspecs, seeds, n_eval, out, workers, client, stream, progress,
-                checkpoints, algorithms, sampling, connect_timeout,
-            )  # fmt: skip
+            return _bench(options, pspecs, aspecs, client, stream)
     finally:
         if own_client:
             with contextlib.suppress(Exception):
@@ -326,75 +303,97 @@ def _plan(pspecs, aspecs, seeds, n_eval, refs, done, sampling, checkpoints) -> l
     return tasks
 
 
-def _bench(
-    pspecs, aspecs, seeds, n_eval, out, workers, scheduler, stream, progress, checkpoints,
-    algorithms, sampling, timeout,
-) -> int:  # fmt: skip
+@dataclass
+class _Tally:
+    """Runs of a benchmark: how many in all, finished (kept on disk) and lost."""
+
+    total: int
+    finished: int = 0
+    lost: list[str] = field(default_factory=list)
+
+
+def _announce(opts: BenchOptions, n_problems: int, n_algos: int, scheduler, workers, tally):
+    """The one plan line on stderr: runs, already done, where the rest run."""
+    todo = tally.total - tally.finished
+    if scheduler is not None:
+        addr = getattr(getattr(scheduler, "scheduler", None), "address", scheduler)
+        where = f"on Dask scheduler {addr}"
+    else:
+        where = f"on {min(workers, max(todo, 1))} local worker(s)"
+    print(
+        f"bench: {tally.total} runs ({n_problems} problem(s) x {n_algos} algorithm(s) x "
+        f"{opts.seeds} seed(s), {opts.n_eval} evaluations each): {tally.finished} already done "
+        f"in {opts.out}, {todo} to run {where}",
+        file=sys.stderr,
+        flush=True,
+    )
+
+
+def _run_and_save(opts: BenchOptions, tasks: list[Task], workers: int, scheduler, tally) -> None:
+    """Run ``tasks``, saving each outcome as it arrives; failures and a lost cluster go to
+    ``tally.lost``."""
     from .cluster import ClusterFailure, quiet_dask_logs, ship_arena
+
+    arenas = None
+    if scheduler is not None:
+        arenas = {t.problem: ship_arena(t.problem) for t in tasks if is_arena_file(t.problem)}
+    bar = Progress(tally.total, enabled=opts.progress)
+    bar.done = tally.finished
+    quiet = quiet_dask_logs() if scheduler is not None else contextlib.nullcontext()
+    runs = _execute(tasks, workers, scheduler, opts.connect_timeout, arenas)
+    with quiet, contextlib.closing(runs) as it:
+        try:
+            for outcome in it:
+                t = outcome.task
+                if isinstance(outcome, RunFailure):
+                    tally.lost.append(t.key)
+                    bar.update(f"{t.key} FAILED")
+                    print(f"bench: run {t.key} failed: {outcome.error}", file=sys.stderr)
+                    continue
+                save_outcome(opts.out, outcome)
+                tally.finished += 1
+                bar.update(f"{t.key}: {outcome.seconds:.1f} s")
+        except ClusterFailure as exc:
+            print(f"bench: {exc}; finished runs are kept", file=sys.stderr)
+            tally.lost.append("cluster")
+
+
+def _bench(opts: BenchOptions, pspecs, aspecs, scheduler, stream) -> int:
+    """The benchmark in a locked ``opts.out``: plan, run what is missing, summarise."""
     from .summary import write_summary
 
-    total = len(pspecs) * len(aspecs) * seeds
-    finished = 0
+    out, tally = opts.out, _Tally(opts.n_runs)
     try:
         remove_stale_tmp(out)
-        check_budget(out, n_eval, sampling)
+        check_budget(out, opts.n_eval, opts.sampling)
         done = completed(out)
-        keys = {(p.name, a.name, s) for p in pspecs for a in aspecs for s in range(1, seeds + 1)}
-        finished = len(keys & done)
-        workers = (os.cpu_count() or 1) if workers is None else workers
-        if scheduler is not None:
-            addr = getattr(getattr(scheduler, "scheduler", None), "address", scheduler)
-            where = f"on Dask scheduler {addr}"
-        else:
-            where = f"on {min(workers, max(total - finished, 1))} local worker(s)"
-        print(
-            f"bench: {total} runs ({len(pspecs)} problem(s) x {len(aspecs)} algorithm(s) x "
-            f"{seeds} seed(s), {n_eval} evaluations each): {finished} already done in {out}, "
-            f"{total - finished} to run {where}",
-            file=sys.stderr,
-            flush=True,
+        seeds = range(1, opts.seeds + 1)
+        tally.finished = len(
+            {(p.name, a.name, s) for p in pspecs for a in aspecs for s in seeds} & done
         )
+        workers = cpu_workers(opts.workers)
+        _announce(opts, len(pspecs), len(aspecs), scheduler, workers, tally)
         refs = fix_references([p.source for p in pspecs], out)
-        tasks = _plan(pspecs, aspecs, seeds, n_eval, refs, done, sampling, checkpoints)
-        arenas = None
-        if scheduler is not None:
-            arenas = {t.problem: ship_arena(t.problem) for t in tasks if is_arena_file(t.problem)}
-        bar = Progress(total, enabled=progress)
-        bar.done = finished
-        lost: list[str] = []
-        quiet = quiet_dask_logs() if scheduler is not None else contextlib.nullcontext()
-        with quiet, contextlib.closing(_execute(tasks, workers, scheduler, timeout, arenas)) as it:
-            try:
-                for outcome in it:
-                    t = outcome.task
-                    if isinstance(outcome, RunFailure):
-                        lost.append(t.key)
-                        bar.update(f"{t.key} FAILED")
-                        print(f"bench: run {t.key} failed: {outcome.error}", file=sys.stderr)
-                        continue
-                    save_outcome(out, outcome)
-                    finished += 1
-                    bar.update(f"{t.key}: {outcome.seconds:.1f} s")
-            except ClusterFailure as exc:
-                print(f"bench: {exc}; finished runs are kept", file=sys.stderr)
-                lost.append("cluster")
-        text = write_summary(out, problems=[p.name for p in pspecs], algorithms=algorithms)
-        print(text, file=stream)
-        if lost:
-            missing = total - finished
+        tasks = _plan(pspecs, aspecs, opts.seeds, opts.n_eval, refs, done, opts.sampling,
+                      opts.checkpoints)  # fmt: skip
+        _run_and_save(opts, tasks, workers, scheduler, tally)
+        names = [p.name for p in pspecs]
+        print(write_summary(out, problems=names, algorithms=list(opts.algorithms)), file=stream)
+        if tally.lost:
             print(
-                f"bench: {missing} of {total} runs not done ({finished} finished and kept in "
-                f"{out}); rerun the same command to run the missing ones",
+                f"bench: {tally.total - tally.finished} of {tally.total} runs not done "
+                f"({tally.finished} finished and kept in {out}); rerun the same command to run "
+                "the missing ones",
                 file=sys.stderr,
             )
             return 1
         return 0
     except KeyboardInterrupt:
         with _sigint_ignored():  # a second Ctrl-C must not cut the message short
-            nl = "\n" if progress and getattr(sys.stderr, "isatty", lambda: False)() else ""
+            nl = "\n" if opts.progress and getattr(sys.stderr, "isatty", lambda: False)() else ""
             print(
-                f"{nl}bench: interrupted; {finished} of {total} runs finished and kept in {out}; "
-                "rerun the same command to resume",
+                f"{nl}bench: interrupted; {tally.finished} of {tally.total} runs finished and "
+                f"kept in {out}; rerun the same command to resume",
                 file=sys.stderr,
             )
         return EXIT_INTERRUPTED

@@ -82,6 +82,29 @@ def _n_workers(client) -> int:
     return len(client.scheduler_info().get("workers", {}))
 
 
+def _check_cluster(client, pending: set, address: str, idle_since, timeout: float):
+    """Raise :class:`ClusterFailure` when the scheduler is gone or no worker has been connected
+    for ``timeout`` seconds; return when the cluster was first seen without workers (or None)."""
+    lost = f"lost the Dask scheduler {address}; {len(pending)} run(s) not done"
+    if client.status != "running" or any(f.status == "cancelled" for f in pending):
+        raise ClusterFailure(lost)
+    try:
+        n = _n_workers(client)
+    except Exception:  # noqa: BLE001 - the scheduler went away between two checks
+        raise ClusterFailure(lost) from None
+    now = time.monotonic()
+    if n > 0:
+        return None
+    if idle_since is None:
+        return now
+    if now - idle_since > timeout:
+        raise ClusterFailure(
+            f"no Dask worker connected to {address} for {timeout:g} s "
+            f"(--connect-timeout); {len(pending)} run(s) not done"
+        )
+    return idle_since
+
+
 def run_dask(
     tasks: Iterable,
     client,
@@ -143,26 +166,7 @@ def run_dask(
                 # "cancelled": the connection was lost; reported below
             if not pending:
                 break
-            if client.status != "running" or any(f.status == "cancelled" for f in pending):
-                raise ClusterFailure(
-                    f"lost the Dask scheduler {address}; {len(pending)} run(s) not done"
-                )
-            try:
-                n = _n_workers(client)
-            except Exception:  # noqa: BLE001 - the scheduler went away between two checks
-                raise ClusterFailure(
-                    f"lost the Dask scheduler {address}; {len(pending)} run(s) not done"
-                ) from None
-            now = time.monotonic()
-            if n > 0:
-                idle_since = None
-            elif idle_since is None:
-                idle_since = now
-            elif now - idle_since > timeout:
-                raise ClusterFailure(
-                    f"no Dask worker connected to {address} for {timeout:g} s "
-                    f"(--connect-timeout); {len(pending)} run(s) not done"
-                )
+            idle_since = _check_cluster(client, pending, address, idle_since, timeout)
     finally:
         with contextlib.suppress(Exception):
             client.cancel(list(pending))

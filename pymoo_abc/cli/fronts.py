@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import numpy as np
-from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
+
+from pymoo_abc.archive import select_archive
 
 
 def feasible_front(F: np.ndarray, CV: np.ndarray | None) -> np.ndarray:
     """Indices of the feasible, finite, non-dominated, duplicate-free rows of ``F``.
 
-    A row with a NaN or infinite objective, or a NaN constraint violation, is never kept.
+    The archive's own selection (:func:`pymoo_abc.archive.select_archive`, unbounded), without
+    its fallback to the least infeasible row: a row with a NaN or infinite objective, or a NaN
+    constraint violation, is never kept, and nothing feasible gives an empty array.
 
     Parameters
     ----------
@@ -21,19 +24,13 @@ def feasible_front(F: np.ndarray, CV: np.ndarray | None) -> np.ndarray:
     Returns
     -------
     ndarray of int
-        Row indices into ``F`` (sorted by the first objective).
+        Row indices into ``F`` (sorted by the first objective, then the next ...).
     """
     F = np.atleast_2d(np.asarray(F, dtype=float))
-    idx = np.arange(len(F))
-    if CV is not None:
-        idx = idx[np.asarray(CV, dtype=float).reshape(len(F)) <= 0.0]  # NaN CV: infeasible
-    idx = idx[np.all(np.isfinite(F[idx]), axis=1)]  # NaN or inf objectives never count
-    if len(idx) == 0:
-        return idx
-    _, first = np.unique(F[idx], axis=0, return_index=True)
-    idx = idx[np.sort(first)]
-    nd = NonDominatedSorting().do(F[idx], only_non_dominated_front=True)
-    idx = idx[np.asarray(nd, dtype=int)]
+    CV = np.zeros(len(F)) if CV is None else np.asarray(CV, dtype=float).reshape(len(F))
+    idx = select_archive(F, CV, max_size=max(len(F), 1))
+    if len(idx) == 0 or not CV[idx[0]] <= 0.0:  # empty, or the least infeasible row
+        return np.zeros(0, dtype=int)
     return idx[np.lexsort(F[idx].T[::-1])]
 
 

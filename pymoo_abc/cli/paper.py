@@ -94,6 +94,8 @@ PAPER: dict = {
 
 #: Table number per arena.
 TABLES = {"case1": 9, "case2_three": 10, "case2_four": 12, "case3": 14}
+#: The paper's arenas, in the order of its tables.
+ARENAS: tuple[str, ...] = tuple(TABLES)
 
 #: The paper's settings (section 6): maximum cycle 120, limit 50, one scout per cycle,
 #: 3 food sources for case 1 and 4 for cases 2 and 3, 10 runs.

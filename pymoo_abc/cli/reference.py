@@ -46,55 +46,18 @@ UNIT_RULE = "1.1 per objective (ZDT/DTLZ)"
 PF_RULE = "nadir + 0.1 * (nadir - ideal) of the analytic Pareto front"
 
 
-def resample_keep_corners(path: np.ndarray, n_points: int) -> np.ndarray:
-    """A polyline of exactly ``n_points`` points tracing ``path`` and keeping its vertices.
-
-    The spare points (``n_points - len(path)``) are shared out over the segments in proportion
-    to their lengths (largest remainder) and spaced evenly inside each segment. With fewer
-    points than vertices the path is resampled uniformly by arc length (corners are then cut).
-
-    Parameters
-    ----------
-    path : ndarray, shape (k, 2)
-        The polyline, start first and target last.
-    n_points : int
-        Number of points wanted, ``>= 2``.
-
-    Returns
-    -------
-    ndarray, shape (n_points, 2)
-    """
-    path = np.asarray(path, dtype=float)
-    seg = np.diff(path, axis=0)
-    seglen = np.hypot(seg[:, 0], seg[:, 1])
-    spare = n_points - len(path)
-    if spare < 0:
-        cum = np.concatenate([[0.0], np.cumsum(seglen)])
-        s = np.linspace(0.0, cum[-1], n_points)
-        return np.column_stack([np.interp(s, cum, path[:, 0]), np.interp(s, cum, path[:, 1])])
-    total = seglen.sum()
-    share = seglen / total * spare if total > 0 else np.full(len(seglen), spare / len(seglen))
-    extra = np.floor(share).astype(int)
-    left = spare - extra.sum()
-    if left > 0:
-        extra[np.argsort(-(share - extra), kind="stable")[:left]] += 1
-    pieces = []
-    for a, d, m in zip(path[:-1], seg, extra, strict=True):
-        t = np.arange(m + 1) / (m + 1)
-        pieces.append(a + t[:, None] * d)
-    pieces.append(path[-1:])
-    return np.vstack(pieces)
-
-
 def reference_paths(problem) -> np.ndarray:
     """Every robot's exact shortest path on the problem's waypoint grid, shape ``(R, W + 2, 2)``."""
     from problems import shortest_path
+    from problems.trajectory import resample_polyline
 
     arena = problem.arena
     try:
         return np.stack(
             [
-                resample_keep_corners(shortest_path(arena, i)[1], problem.n_waypoints + 2)
+                resample_polyline(
+                    shortest_path(arena, i)[1], problem.n_waypoints + 2, spread="proportional"
+                )
                 for i in range(arena.n_robots)
             ]
         )

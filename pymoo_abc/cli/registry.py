@@ -16,7 +16,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import CliError
+from pymoo_abc.validation import check_choice
+
+from .errors import CliError, checked
 
 # --------------------------------------------------------------------------------------------
 # pymoo test problems
@@ -161,15 +163,12 @@ class ProblemSpec:
         ``"random"`` the algorithm's own uniform sampling. pymoo problems use the algorithm's
         own sampling.
         """
-        if not self.is_arena or self.sampling_kind == "random":
+        cls = _SAMPLING_CLASSES[self.sampling_kind] if self.is_arena else None
+        if cls is None:
             return None
         import problems
 
-        return {
-            "prioritized": problems.PrioritizedSampling,
-            "detour": problems.DetourSampling,
-            "reference": problems.ReferencePathSampling,
-        }[self.sampling_kind]()
+        return getattr(problems, cls)()
 
     # -- judging ---------------------------------------------------------------------------
     def pareto_front(self) -> np.ndarray | None:
@@ -194,8 +193,15 @@ def known_problems() -> list[str]:
     return known_arenas() + list(PYMOO_PROBLEMS)
 
 
-#: Initial populations offered for arena problems (see :meth:`ProblemSpec.sampling`).
-SAMPLINGS = ("prioritized", "detour", "reference", "random")
+#: Initial populations offered for arena problems: the :mod:`problems` class of each name
+#: (None: the algorithm's own uniform sampling); see :meth:`ProblemSpec.sampling`.
+_SAMPLING_CLASSES = {
+    "prioritized": "PrioritizedSampling",
+    "detour": "DetourSampling",
+    "reference": "ReferencePathSampling",
+    "random": None,
+}
+SAMPLINGS: tuple[str, ...] = tuple(_SAMPLING_CLASSES)
 
 
 def get_problem_spec(
@@ -211,8 +217,7 @@ def get_problem_spec(
     CliError
         For an unknown name (listing the known ones) or a missing arena file.
     """
-    if sampling not in SAMPLINGS:
-        raise CliError(f"unknown sampling {sampling!r}; known: {', '.join(SAMPLINGS)}")
+    checked(check_choice, "sampling", sampling, SAMPLINGS)
     low = name.lower()
     if low in PYMOO_PROBLEMS:
         return ProblemSpec(name=low, kind="pymoo", source=low)

@@ -44,7 +44,8 @@ class Task:
         Terminate after ``n_gen`` pymoo generations instead of ``n_eval`` evaluations (for
         AMOABC, generation 1 is the initial sampling and every further one a full cycle).
     options : dict
-        Keyword arguments for the algorithm, overriding the registry's defaults.
+        Keyword arguments for the algorithm, overriding the registry's defaults; a
+        ``"sampling"`` entry (a pymoo ``Sampling``) replaces ``sampling``'s.
     """
 
     problem: str
@@ -150,7 +151,9 @@ def build(task: Task):
     problem = pspec.build()
     penalised = aspec.penalty and problem.has_constraints()
     seen = PenaltyOnAllObjectives(problem, penalty=PENALTY) if penalised else problem
-    algorithm = aspec.build(problem.n_obj, pspec.sampling(), **task.options)
+    options = dict(task.options)
+    sampling = options.pop("sampling") if "sampling" in options else pspec.sampling()
+    algorithm = aspec.build(problem.n_obj, sampling, **options)
     return problem, seen, algorithm, pspec, penalised
 
 

@@ -1,12 +1,10 @@
 """``pymoo-abc solve ARENA``: one run on an arena, a front table, JSON, plot and GIF.
 
-The defaults (``amoabc``, :data:`DEFAULT_N_EVAL` evaluations, waypoints from
+Defaults: ``amoabc``, :data:`DEFAULT_N_EVAL` evaluations, waypoints from
 :func:`~pymoo_abc.cli.registry.default_waypoints`, every algorithm started from
-:class:`problems.PrioritizedSampling`) were chosen so that on each of the paper's four arenas
-the command takes under 10 s on a 2-core machine and its shortest solution is collision-free and
-within 1 % of the sum of the exact per-robot shortest lengths. Arenas whose metadata asks for
-``timing = "waits"`` (the crowded catalogue) are solved in the timed model, where robots may
-wait as well as detour.
+:class:`problems.PrioritizedSampling`; chosen to be quick (seconds) and collision-free within
+1 % of the exact optimum on the paper's arenas (measured: :ref:`defaults-cli`). Arenas
+whose metadata asks for ``timing = "waits"`` are solved in the timed model.
 
 When nothing found is collision-free the command still reports: the least infeasible solution,
 the robot pairs that still conflict and when, its JSON (``"feasible": false``) and its plot, and
@@ -20,6 +18,7 @@ import os
 import sys
 import time
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -27,11 +26,11 @@ from problems.trajectory import polyline_lengths
 
 from .errors import CliError
 from .fronts import evaluate_original, feasible_front
+from .options import DEFAULT_ALGORITHM, DEFAULT_N_EVAL, DEFAULT_SAMPLING, DEFAULT_SEED, SolveOptions
 from .store import atomic_write_text
 
-DEFAULT_ALGORITHM = "amoabc"
-DEFAULT_N_EVAL = 3000
-DEFAULT_SEED = 1
+__all__ = ["DEFAULT_ALGORITHM", "DEFAULT_N_EVAL", "DEFAULT_SEED", "run_solve", "solve"]
+
 GIF_FRAMES = 40
 GIF_FPS = 8
 #: Conflicting pairs listed when nothing is collision-free.
@@ -112,9 +111,9 @@ def _candidates(res, penalised: bool, n_var: int) -> np.ndarray:
     return X[np.all(np.isfinite(X), axis=1)]
 
 
-def _document(name, algorithm, seed, n_eval, problem, sampling, ref, seconds, sol) -> dict:
+def _document(name, algorithm, seed, n_eval, problem, sampling, ref, seconds, front) -> dict:
     """The JSON written by ``--json``."""
-    X, F, CV, paths, lengths, feasible, notes = sol
+    X, F, CV, paths, lengths, feasible, notes = front
     delays, waits = problem.decode_timing(X)
     times, _ = problem.trajectories(X)
     out = []
@@ -150,7 +149,7 @@ def _document(name, algorithm, seed, n_eval, problem, sampling, ref, seconds, so
     }
 
 
-def _figures(problem, name, sol, ppath, gpath) -> None:
+def _figures(problem, name, front, ppath, gpath) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -158,7 +157,7 @@ def _figures(problem, name, sol, ppath, gpath) -> None:
 
     from problems import animate, plot_arena, plot_front
 
-    X, F, _, paths, _, feasible, _ = sol
+    X, F, _, paths, _, feasible, _ = front
     if ppath is not None:
         if problem.n_obj >= 2 and len(F) >= 2:
             fig = plot_front(problem, F, X).figure
@@ -179,6 +178,126 @@ def _figures(problem, name, sol, ppath, gpath) -> None:
         plt.close("all")
 
 
+class Front(NamedTuple):
+    """What ``solve`` reports: the front (or the least infeasible solution), shortest first."""
+
+    X: np.ndarray
+    F: np.ndarray
+    CV: np.ndarray
+    paths: np.ndarray
+    lengths: np.ndarray
+    feasible: bool
+    conflicts: list[str]
+
+
+def select_front(problem, X: np.ndarray) -> Front:
+    """The feasible front of candidates ``X`` on ``problem`` (else the least infeasible one),
+    sorted by total length, shortest first."""
+    F, CV = evaluate_original(problem, X)
+    keep = feasible_front(F, CV)
+    feasible = len(keep) > 0
+    if not feasible:  # report the least infeasible solution, as pymoo does
+        keep = np.array([int(np.nanargmin(np.where(np.isfinite(CV), CV, np.inf)))])
+    X, F, CV = X[keep], F[keep], CV[keep]
+    paths = problem.decode(X)
+    lengths = polyline_lengths(paths)
+    order = np.argsort(lengths.sum(axis=1), kind="stable")  # shortest first
+    X, F, CV, paths, lengths = X[order], F[order], CV[order], paths[order], lengths[order]
+    notes = [] if feasible else conflicts(problem, X[0])
+    return Front(X, F, CV, paths, lengths, feasible, notes)
+
+
+def _summary_lines(problem, front: Front, ref: np.ndarray) -> list[str]:
+    """The lines after the table: the shortest solution, then the fastest or the conflicts."""
+    lengths, CV = front.lengths, front.CV
+    gap = (lengths[0].sum() - ref.sum()) / ref.sum() * 100.0
+    arrival = problem.trajectories(front.X)[0][..., -1].max(axis=1)
+    lines = [
+        f"shortest solution: total length {lengths[0].sum():.4f}, exact {ref.sum():.4f}, "
+        f"gap {gap:.2f} %, makespan {arrival[0]:.4f} (longest exact path {ref.max():.4f}), "
+        f"{'collision-free' if front.feasible else f'CV {CV[0]:.4g}'}"
+    ]
+    if front.feasible:
+        j = int(np.argmin(arrival))
+        lines.append(
+            f"fastest solution: makespan {arrival[j]:.4f} = {arrival[j] / ref.max():.3f} x the "
+            f"longest exact path, total length gap "
+            f"{(lengths[j].sum() - ref.sum()) / ref.sum() * 100.0:.2f} %"
+        )
+        return lines
+    lines.append("still in conflict:")
+    lines += [f"  {line}" for line in front.conflicts[:MAX_CONFLICTS_SHOWN]]
+    if len(front.conflicts) > MAX_CONFLICTS_SHOWN:
+        lines.append(f"  ... and {len(front.conflicts) - MAX_CONFLICTS_SHOWN} more")
+    return lines
+
+
+def _headline(name: str, opts: SolveOptions, problem, used: int, seconds: float, front) -> str:
+    timing = "" if problem.timing == "none" else f", timing {problem.timing}"
+    what = "solutions on the front" if front.feasible else "solution, NOT collision-free"
+    return (
+        f"{name}: {opts.algorithm}, seed {opts.seed}, {used} evaluations, {seconds:.1f} s, "
+        f"{problem.arena.n_robots} robots x {problem.n_waypoints} waypoints{timing}; "
+        f"{len(front.F)} {what}"
+    )
+
+
+def run_solve(options: SolveOptions, stream=None) -> int:
+    """Solve an arena with ``options`` and report the front (see :func:`solve`).
+
+    Returns
+    -------
+    int
+        0, or 1 when no collision-free solution was found.
+    """
+    from pymoo.optimize import minimize
+
+    from .registry import get_algorithm_spec, load_arena_cli
+    from .run import Task, build
+
+    opts = options
+    stream = sys.stdout if stream is None else stream
+    outputs = [
+        _check_output(opts.json_path, ".json", "--json"),
+        _check_output(opts.plot_path, ".png", "--plot"),
+        _check_output(opts.gif_path, ".gif", "--gif"),
+    ]
+    get_algorithm_spec(opts.algorithm)
+    name = load_arena_cli(opts.arena).name or Path(opts.arena).stem  # a clean error first
+    objectives = list(opts.objectives) if opts.objectives is not None else None
+    task = Task(opts.arena, opts.algorithm, opts.seed, opts.n_eval, None, objectives,
+                opts.n_waypoints, checkpoints=0, sampling=opts.sampling)  # fmt: skip
+
+    t0 = time.perf_counter()
+    problem, seen, algo, _, penalised = build(task)
+    try:
+        ref = problem.reference_lengths()
+    except ValueError as exc:
+        raise CliError(f"arena {name}: {exc}") from None
+    res = minimize(seen, algo, ("n_eval", opts.n_eval), seed=opts.seed, copy_algorithm=False)
+    seconds = time.perf_counter() - t0
+    used = int(res.algorithm.evaluator.n_eval)
+    X = _candidates(res, penalised, problem.n_var)
+    if len(X) == 0:
+        raise CliError(f"arena {name}: the run produced no solution to report")
+    front = select_front(problem, X)
+
+    print(_headline(name, opts, problem, used, seconds, front), file=stream)
+    print(front_table(problem, front.F, front.paths, opts.rows), file=stream)
+    print("\n".join(_summary_lines(problem, front, ref)), file=stream)
+    jpath, ppath, gpath = outputs
+    if jpath is not None:
+        doc = _document(name, opts.algorithm, opts.seed, used, problem, opts.sampling, ref,
+                        seconds, front)  # fmt: skip
+        atomic_write_text(jpath, json.dumps(doc, indent=1) + "\n")  # never a torn file
+    if ppath is not None or gpath is not None:
+        _figures(problem, name, front, ppath, gpath)
+    written = [str(p) for p in outputs if p is not None]
+    if written:
+        print(f"wrote {', '.join(written)}", file=stream)
+    return 0 if front.feasible else 1
+
+
 def solve(
     arena: str,
     algorithm: str = DEFAULT_ALGORITHM,
@@ -191,9 +310,10 @@ def solve(
     gif_path: str | None = None,
     rows: int = 10,
     stream=None,
-    sampling: str = "prioritized",
+    sampling: str = DEFAULT_SAMPLING,
 ) -> int:
-    """Solve an arena and report the front.
+    """Solve an arena and report the front: :class:`~pymoo_abc.cli.options.SolveOptions` in
+    keyword form.
 
     Parameters
     ----------
@@ -221,83 +341,8 @@ def solve(
     int
         0, or 1 when no collision-free solution was found.
     """
-    from pymoo.optimize import minimize
-
-    from .registry import get_algorithm_spec, load_arena_cli
-    from .run import Task, build
-
-    stream = sys.stdout if stream is None else stream
-    jpath = _check_output(json_path, ".json", "--json")
-    ppath = _check_output(plot_path, ".png", "--plot")
-    gpath = _check_output(gif_path, ".gif", "--gif")
-    get_algorithm_spec(algorithm)
-    arena_obj = load_arena_cli(arena)  # a clean error before anything else
-    name = arena_obj.name or Path(arena).stem
-    task = Task(arena, algorithm, seed, n_eval, None, objectives, n_waypoints, checkpoints=0)
-    task.sampling = sampling
-
-    t0 = time.perf_counter()
-    problem, seen, algo, _, penalised = build(task)
-    try:
-        ref = problem.reference_lengths()
-    except ValueError as exc:
-        raise CliError(f"arena {name}: {exc}") from None
-    res = minimize(seen, algo, ("n_eval", n_eval), seed=seed, copy_algorithm=False)
-    seconds = time.perf_counter() - t0
-    used = int(res.algorithm.evaluator.n_eval)
-
-    X = _candidates(res, penalised, problem.n_var)
-    if len(X) == 0:
-        raise CliError(f"arena {name}: the run produced no solution to report")
-    F, CV = evaluate_original(problem, X)
-    keep = feasible_front(F, CV)
-    feasible = len(keep) > 0
-    if not feasible:  # report the least infeasible solution, as pymoo does
-        keep = np.array([int(np.nanargmin(np.where(np.isfinite(CV), CV, np.inf)))])
-    X, F, CV = X[keep], F[keep], CV[keep]
-    paths = problem.decode(X)
-    lengths = polyline_lengths(paths)
-    order = np.argsort(lengths.sum(axis=1), kind="stable")  # shortest first
-    X, F, CV, paths, lengths = X[order], F[order], CV[order], paths[order], lengths[order]
-    notes = [] if feasible else conflicts(problem, X[0])
-    sol = (X, F, CV, paths, lengths, feasible, notes)
-
-    gap = (lengths[0].sum() - ref.sum()) / ref.sum() * 100.0
-    arrival = problem.trajectories(X)[0][..., -1].max(axis=1)
-    print(
-        f"{name}: {algorithm}, seed {seed}, {used} evaluations, {seconds:.1f} s, "
-        f"{problem.arena.n_robots} robots x {problem.n_waypoints} waypoints"
-        f"{'' if problem.timing == 'none' else f', timing {problem.timing}'}; "
-        f"{len(F)} {'solutions on the front' if feasible else 'solution, NOT collision-free'}",
-        file=stream,
-    )
-    print(front_table(problem, F, paths, rows), file=stream)
-    print(
-        f"shortest solution: total length {lengths[0].sum():.4f}, exact {ref.sum():.4f}, "
-        f"gap {gap:.2f} %, makespan {arrival[0]:.4f} (longest exact path {ref.max():.4f}), "
-        f"{'collision-free' if feasible else f'CV {CV[0]:.4g}'}",
-        file=stream,
-    )
-    if feasible:
-        j = int(np.argmin(arrival))
-        print(
-            f"fastest solution: makespan {arrival[j]:.4f} = {arrival[j] / ref.max():.3f} x the "
-            f"longest exact path, total length gap "
-            f"{(lengths[j].sum() - ref.sum()) / ref.sum() * 100.0:.2f} %",
-            file=stream,
-        )
-    else:
-        print("still in conflict:", file=stream)
-        for line in notes[:MAX_CONFLICTS_SHOWN]:
-            print(f"  {line}", file=stream)
-        if len(notes) > MAX_CONFLICTS_SHOWN:
-            print(f"  ... and {len(notes) - MAX_CONFLICTS_SHOWN} more", file=stream)
-    if jpath is not None:
-        doc = _document(name, algorithm, seed, used, problem, sampling, ref, seconds, sol)
-        atomic_write_text(jpath, json.dumps(doc, indent=1) + "\n")  # never a torn file
-    if ppath is not None or gpath is not None:
-        _figures(problem, name, sol, ppath, gpath)
-    written = [str(p) for p in (jpath, ppath, gpath) if p is not None]
-    if written:
-        print(f"wrote {', '.join(written)}", file=stream)
-    return 0 if feasible else 1
+    options = SolveOptions(
+        arena, algorithm, objectives, n_eval, seed, n_waypoints, json_path, plot_path, gif_path,
+        rows, sampling,
+    )  # fmt: skip
+    return run_solve(options, stream)

@@ -80,7 +80,8 @@ def remove_stale_tmp(directory: Path) -> int:
     return n
 
 
-def _fmt(value) -> str:
+def _cell(value) -> str:
+    """A CSV cell: floats as their shortest exact round trip (display numbers: ``formatting``)."""
     if isinstance(value, float | np.floating):
         return repr(float(value))  # shortest exact round trip
     return str(value)
@@ -92,7 +93,7 @@ def csv_text(header, rows) -> str:
     writer = csv.writer(buf, lineterminator="\n")
     writer.writerow(header)
     for row in rows:
-        writer.writerow([_fmt(v) for v in row])
+        writer.writerow([_cell(v) for v in row])
     return buf.getvalue()
 
 

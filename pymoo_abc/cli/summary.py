@@ -5,7 +5,8 @@ median IGD+ (where an analytic front exists), median seconds, and a two-sided Wi
 test (``scipy.stats.mannwhitneyu``, which is the rank-sum test with the tie correction) of the
 algorithm's HV against the baseline (``amoabc`` if present, else the first algorithm): ``+``
 significantly higher median HV than the baseline at the 5 % level, ``-`` significantly lower,
-``=`` no significant difference, ``n/a`` fewer than two runs on a side.
+``=`` no significant difference (with a note when so few runs can never reach the 5 % level,
+:func:`smallest_p`), ``n/a`` fewer than two runs on a side.
 """
 
 from __future__ import annotations
@@ -17,13 +18,14 @@ from pathlib import Path
 
 import numpy as np
 
+from .formatting import NA, fmt
 from .store import RunsFile, atomic_write_text
 
 BASELINE = "amoabc"
 ALPHA = 0.05
 
 
-def _f(v) -> float:
+def _float(v) -> float:
     try:
         return float(v)
     except (TypeError, ValueError):
@@ -55,23 +57,6 @@ def rank_sum(x: np.ndarray, y: np.ndarray) -> float:
     return float(mannwhitneyu(x, y, alternative="two-sided").pvalue)
 
 
-#: What the tables show for an undefined value (no analytic front, fewer than two runs, ...).
-NA = "n/a"
-
-
-def _fmt(v: float, digits: int = 4) -> str:
-    if v is None or not math.isfinite(v):
-        return NA
-    if v != 0 and (abs(v) >= 1e5 or abs(v) < 1e-3):
-        return f"{v:.{digits}e}"
-    return f"{v:.{digits}f}"
-
-
-def _g(v: float, spec: str) -> str:
-    """``format(v, spec)``, or :data:`NA` for NaN and inf."""
-    return format(v, spec) if math.isfinite(v) else NA
-
-
 def _median(values: np.ndarray) -> float:
     """Median of the finite values; NaN when there is none."""
     values = np.asarray(values, dtype=float)
@@ -87,13 +72,42 @@ def collect(out: Path) -> dict:
             r["algorithm"], {"hv": [], "igd_plus": [], "seconds": [], "n_eval": [], "seed": []}
         )
         for k in ("hv", "igd_plus", "seconds", "n_eval"):
-            d[k].append(_f(r[k]))
+            d[k].append(_float(r[k]))
         d["seed"].append(int(r["seed"]))
     for algos in data.values():
         for d in algos.values():
             for k in list(d):
                 d[k] = np.asarray(d[k], dtype=float)
     return data
+
+
+def smallest_p(n_x: int, n_y: int) -> float:
+    """The smallest p-value :func:`rank_sum` can give for ``n_x`` and ``n_y`` runs.
+
+    Complete separation of the two samples, either all distinct (scipy's exact test) or each
+    sample tied within itself (the normal approximation with the tie correction, whose variance
+    is then smallest). With 2 runs a side it is 0.19: such a test can never say ``+`` or ``-``.
+
+    Examples
+    --------
+    >>> round(smallest_p(2, 2), 2), smallest_p(11, 11) < 0.05
+    (0.19, True)
+    """
+    distinct = rank_sum(np.arange(n_x, dtype=float), n_x + np.arange(n_y, dtype=float))
+    tied = rank_sum(np.ones(n_x), np.full(n_y, 2.0))
+    return float(np.nanmin([distinct, tied]))
+
+
+def _test_cell(hv: np.ndarray, base_hv: np.ndarray, median: float) -> str:
+    """The test column: ``+``/``-``/``=`` and the p-value, or :data:`NA`."""
+    pval = rank_sum(hv, base_hv)
+    if not (math.isfinite(pval) and math.isfinite(median)):
+        return NA
+    if pval < ALPHA:
+        return f"{'+' if median > np.median(base_hv) else '-'} ({pval:.3g})"
+    if smallest_p(len(hv), len(base_hv)) >= ALPHA:
+        return f"= ({pval:.3g}; {len(hv)} vs {len(base_hv)} runs can never reach p < {ALPHA})"
+    return f"= ({pval:.3g})"
 
 
 def table(data: dict, problems: list[str], algorithms: list[str]) -> str:
@@ -116,21 +130,11 @@ def table(data: dict, problems: list[str], algorithms: list[str]) -> str:
             d = algos[a]
             hv = d["hv"]
             q25, med, q75 = np.percentile(hv, [25, 50, 75]) if len(hv) else [np.nan] * 3
-            if a == base:
-                test = "baseline"
-            else:
-                pval = rank_sum(hv, algos[base]["hv"])
-                if not (math.isfinite(pval) and math.isfinite(med)):
-                    test = NA
-                else:
-                    sign = "="
-                    if pval < ALPHA:
-                        sign = "+" if med > np.median(algos[base]["hv"]) else "-"
-                    test = f"{sign} ({pval:.3g})"
+            test = "baseline" if a == base else _test_cell(hv, algos[base]["hv"], med)
             lines.append(
-                f"| {a} | {len(hv)} | {_g(med, '.6g')} | {_g(q75 - q25, '.3g')} | {test} "
-                f"| {_fmt(_median(d['igd_plus']))} | {_g(_median(d['n_eval']), '.0f')} "
-                f"| {_g(_median(d['seconds']), '.2f')} |"
+                f"| {a} | {len(hv)} | {fmt(med, '.6g')} | {fmt(q75 - q25, '.3g')} | {test} "
+                f"| {fmt(_median(d['igd_plus']))} | {fmt(_median(d['n_eval']), '.0f')} "
+                f"| {fmt(_median(d['seconds']), '.2f')} |"
             )
         lines.append("")
     return "\n".join(lines)
@@ -212,35 +216,84 @@ def convergence(out: Path, problems: list[str], algorithms: list[str]) -> dict:
     return result
 
 
-def plot_convergence(curves: dict, problems: list[str], algorithms: list[str], path: Path) -> bool:
-    """Median HV against evaluations, one panel per problem; False when nothing to plot."""
+#: A panel whose median HVs all lie within this fraction of their size is drawn flat: its
+#: differences are float noise of the same front, not progress.
+FLAT_RTOL = 1e-6
+
+
+def _panel(ax, curves: dict, colors: dict, title: str) -> None:
+    """One problem's median HV curves, without an axis offset; flat when only noise varies."""
+    ys = []
+    for a, color in colors.items():
+        if a not in curves:
+            continue
+        x, y = curves[a]
+        ax.plot(x, y, marker=".", lw=1.2, label=a, color=color)
+        ys.append(np.asarray(y, dtype=float))
+    ax.set_title(title, fontsize=9)
+    ax.set_xlabel("evaluations", fontsize=8)
+    ax.set_ylabel("median HV", fontsize=8)
+    ax.tick_params(labelsize=7)
+    ax.ticklabel_format(useOffset=False)  # no "1e-9 + 1.606e2" offset on flat curves
+    ax.grid(alpha=0.3)
+    y = np.concatenate(ys) if ys else np.zeros(0)
+    y = y[np.isfinite(y)]
+    if len(y):
+        lo, hi = float(y.min()), float(y.max())
+        size = max(abs(lo), abs(hi))
+        if hi - lo <= FLAT_RTOL * size:
+            pad = 1e-3 * size if size > 0 else 1.0
+            ax.set_ylim(lo - pad, hi + pad)
+
+
+def convergence_figure(curves: dict, problems: list[str], algorithms: list[str]):
+    """Median HV against evaluations, one panel per problem and one legend below them all.
+
+    Returns
+    -------
+    matplotlib.figure.Figure or None
+        None when no problem has a curve.
+    """
     problems = [p for p in problems if p in curves]
     if not problems:
-        return False
+        return None
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     n = len(problems)
-    cols = min(n, 4)
+    cols = min(n, 3)
     rows = math.ceil(n / cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.4 * rows), squeeze=False)
+    fig, axes = plt.subplots(
+        rows, cols, figsize=(2.6 * cols, 2.2 * rows + 0.5), squeeze=False, layout="constrained"
+    )
+    found = {a for p in problems for a in curves[p]}
+    names = [a for a in algorithms if a in found] + sorted(found - set(algorithms))
+    colors = {a: f"C{i % 10}" for i, a in enumerate(names)}  # the same colour in every panel
     for ax, p in zip(axes.flat, problems, strict=False):
-        for a in [a for a in algorithms if a in curves[p]] + sorted(
-            set(curves[p]) - set(algorithms)
-        ):
-            x, y = curves[p][a]
-            ax.plot(x, y, marker=".", lw=1.2, label=a)
-        ax.set_title(p)
-        ax.set_xlabel("evaluations")
-        ax.set_ylabel("median HV")
-        ax.grid(alpha=0.3)
+        _panel(ax, curves[p], colors, p)
     for ax in list(axes.flat)[n:]:
         ax.set_visible(False)
-    axes.flat[0].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    handles = {}
+    for ax in axes.flat[:n]:
+        for h, label in zip(*ax.get_legend_handles_labels(), strict=True):
+            handles.setdefault(label, h)
+    fig.legend(
+        [handles[a] for a in names], names, loc="outside lower center",
+        ncol=min(len(names), 4), fontsize=7, frameon=False,
+    )  # fmt: skip
+    return fig
+
+
+def plot_convergence(curves: dict, problems: list[str], algorithms: list[str], path: Path) -> bool:
+    """Write :func:`convergence_figure` to ``path``; False when there is nothing to plot."""
+    fig = convergence_figure(curves, problems, algorithms)
+    if fig is None:
+        return False
+    import matplotlib.pyplot as plt
+
+    fig.savefig(path, dpi=150)
     plt.close(fig)
     return True
 
@@ -289,7 +342,8 @@ def write_summary(
         "75th minus the 25th percentile; the test column is a two-sided Wilcoxon rank-sum test "
         f"of HV against {BASELINE} (or the first algorithm without it; `+`/`-`: "
         f"significantly higher/lower median at p < {ALPHA}, "
-        "`=`: no significant difference). Fronts of MOEA/D on constrained problems are its "
+        "`=`: no significant difference, with a note when so few runs can never reach "
+        f"p < {ALPHA}). Fronts of MOEA/D on constrained problems are its "
         "penalised runs re-evaluated on the original problem, feasible solutions only. "
         "`n_eval` is the evaluations a run actually used: AMOABC trims its last batch to the "
         "budget, pymoo's NSGA-II and MOEA/D finish their last generation (at most one "

@@ -26,6 +26,17 @@ def test_reproduce_writes_the_report_tables_and_figures(run_cli, tmp_path):
     assert best["runs"] == 1 and len(best["lengths"]) == 2
     assert sum(best["lengths"]) >= sum(results["case1"]["exact"]) - 1e-9  # never below optimum
     assert "Headline" in stdout
+    # the third set: the straight-line start at the paper's settings, in Pareto mode
+    straight = results["case1"]["straight"]
+    assert set(straight) == {
+        f"amoabc{r}/pareto/sigma {s}, {w} waypoints" for r in (1, 2, 3) for s in ("0.5", "2")
+        for w in (3, 6)
+    }  # fmt: skip
+    assert "paper settings, straight-line start" in report and "| not run |" in report
+    assert "| paper settings, straight-line start | amoabc1 | pareto, sigma 0.5, 3 waypoints |" in (
+        report
+    )
+    assert "$" not in report  # every placeholder of the template filled in
 
 
 def test_reproduce_rejects_a_non_paper_arena(run_cli, tmp_path):

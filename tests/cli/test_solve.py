@@ -116,7 +116,7 @@ def test_solve_rejects_an_arena_that_can_never_be_feasible(run_cli, tmp_path):
     """Two robots starting closer than min_separation: refused at load, naming them, exit 2."""
     arena = tmp_path / "tight.toml"
     arena.write_text(
-        'bounds = [0, 0, 10, 10]\nrobot_radius = 0.25\n'
+        "bounds = [0, 0, 10, 10]\nrobot_radius = 0.25\n"
         "[[robots]]\nstart = [1, 1]\ntarget = [9, 9]\n"
         "[[robots]]\nstart = [1, 1.3]\ntarget = [9, 1]\n"
     )

@@ -10,7 +10,7 @@ from pymoo.problems import get_problem
 from pymoo_abc.cli.errors import CliError
 from pymoo_abc.cli.fronts import feasible_front, hypervolume, igd_plus
 from pymoo_abc.cli.penalty import PenaltyOnAllObjectives
-from pymoo_abc.cli.reference import reference_paths, resample_keep_corners
+from pymoo_abc.cli.reference import reference_paths
 from pymoo_abc.cli.registry import (
     ALGORITHMS,
     default_waypoints,
@@ -64,17 +64,6 @@ def test_default_waypoints_hold_every_shortest_path_corner():
         w = default_waypoints(arena, shortest_path)
         corners = max(len(shortest_path(arena, i)[1]) - 2 for i in range(arena.n_robots))
         assert w == max(6, corners + 2)
-
-
-def test_resample_keep_corners():
-    path = np.array([[0.0, 0.0], [3.0, 0.0], [3.0, 1.0]])
-    out = resample_keep_corners(path, 7)
-    assert len(out) == 7
-    assert any(np.allclose(p, [3.0, 0.0]) for p in out)  # the corner is kept
-    seg = np.diff(out, axis=0)
-    assert np.hypot(seg[:, 0], seg[:, 1]).sum() == pytest.approx(4.0)
-    np.testing.assert_allclose(out[[0, -1]], path[[0, -1]])
-    assert len(resample_keep_corners(path, 2)) == 2  # fewer points: corners cut
 
 
 def test_reference_points():
@@ -296,3 +285,65 @@ def test_pool_reports_the_run_whose_worker_died():
     assert "killed by SIGKILL" in lost[tasks[2]]
 
 
+# --- issue 11 ------------------------------------------------------------------------------
+
+
+def test_feasible_front_is_the_archive_selection_sorted():
+    from pymoo_abc.archive import select_archive
+
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        F = rng.integers(0, 4, (rng.integers(1, 25), 2)).astype(float)
+        CV = np.where(rng.random(len(F)) < 0.3, 1.0, 0.0)
+        idx = feasible_front(F, CV)
+        if (CV <= 0).any():
+            assert sorted(idx) == sorted(select_archive(F, CV, len(F)))
+            assert [tuple(r) for r in F[idx]] == sorted(tuple(r) for r in F[idx])
+        else:
+            assert len(idx) == 0  # no fallback to the least infeasible row
+
+
+def test_too_few_runs_to_be_significant_are_named_next_to_the_equal_sign():
+    from pymoo_abc.cli.summary import ALPHA, smallest_p
+
+    assert smallest_p(2, 2) >= ALPHA and smallest_p(3, 3) < ALPHA and smallest_p(4, 4) < ALPHA
+    zeros = np.zeros(2)
+    data = {"p": {
+        "amoabc": {"hv": np.array([0.72, 0.73]), "igd_plus": zeros, "seconds": zeros,
+                   "n_eval": zeros},
+        "nsga2": {"hv": np.array([0.40, 0.41]), "igd_plus": zeros, "seconds": zeros,
+                  "n_eval": zeros},
+    }}  # fmt: skip
+    line = [ln for ln in table(data, ["p"], ["amoabc", "nsga2"]).splitlines() if "nsga2" in ln]
+    assert "= (0.333; 2 vs 2 runs can never reach p < 0.05)" in line[0]
+    rng = np.random.default_rng(0)
+    same = {"hv": rng.normal(1, 0.1, 11), "igd_plus": np.zeros(11), "seconds": np.zeros(11),
+            "n_eval": np.zeros(11)}  # fmt: skip
+    data = {"p": {"amoabc": same, "nsga2": {**same, "hv": same["hv"][::-1].copy()}}}
+    assert "can never" not in table(data, ["p"], ["amoabc", "nsga2"])  # 11 runs could
+
+
+def test_convergence_figure_has_no_offset_and_a_legend_off_the_data():
+    from pymoo_abc.cli.summary import convergence_figure
+
+    x = np.arange(1, 21) * 150.0
+    flat = 160.6583085 + np.random.default_rng(0).normal(0, 1e-9, 20)  # one front, float noise
+    curves = {f"p{i}": {"amoabc": (x, flat if i == 0 else 1 - 1 / x), "nsga2": (x, 1 - 2 / x)}
+              for i in range(7)}  # fmt: skip
+    del curves["p3"]["amoabc"]
+    fig = convergence_figure(curves, list(curves), ["amoabc", "nsga2"])
+    fig.canvas.draw()
+    axes = [ax for ax in fig.axes if ax.get_visible()]
+    assert len(axes) == 7 and not any(ax.get_legend() for ax in axes)
+    assert all(ax.yaxis.get_offset_text().get_text() == "" for ax in axes)
+    lo, hi = axes[0].get_ylim()
+    assert hi - lo > 0.1  # drawn flat, not stretched to the noise
+    (legend,) = fig.legends
+    box = legend.get_window_extent()
+    assert not any(box.overlaps(ax.get_window_extent()) for ax in axes)
+    # one colour per algorithm in every panel, also where one is missing
+    colours = {ln.get_label(): ln.get_color() for ax in axes for ln in ax.get_lines()}
+    assert axes[3].get_lines()[0].get_color() == colours["nsga2"] != colours["amoabc"]
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)

@@ -179,8 +179,11 @@ def test_resample_keeps_vertices_and_length(pts, n_points, spread):
     path = np.array(pts, float)
     out = resample_polyline(path, n_points, spread=spread)
     if n_points >= len(path):
-        rows = [int(np.flatnonzero((out == v).all(axis=1))[0]) for v in path[1:-1]]
-        assert rows == sorted(rows)  # every corner, in order
+        at = 0  # every corner, in order (a repeated vertex matches a later row)
+        for v in path[1:-1]:
+            hits = np.flatnonzero((out[at:] == v).all(axis=1))
+            assert len(hits), f"corner {v} missing or out of order"
+            at += int(hits[0])
         assert polyline_lengths(out) == pytest.approx(polyline_lengths(path), rel=1e-9, abs=1e-9)
     else:
         assert polyline_lengths(out) <= polyline_lengths(path) * (1 + 1e-9) + 1e-9
