@@ -8,6 +8,7 @@ from problems.prioritized import Plan, PrioritizedSampling, prioritized_plan
 from problems.problem import MultiRobotPathProblem
 from problems.sampling import ReferencePathSampling
 from problems.shortest_path import shortest_path
+from problems.straight import StraightLineSampling
 
 __all__ = [
     "Arena",
@@ -16,6 +17,7 @@ __all__ = [
     "Plan",
     "PrioritizedSampling",
     "ReferencePathSampling",
+    "StraightLineSampling",
     "animate",
     "list_arenas",
     "load_arena",

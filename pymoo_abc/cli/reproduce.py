@@ -10,7 +10,7 @@ Four sets of runs on each paper arena, ``runs`` seeds each:
   shortest paths and detours), to separate what the settings can do from what a random start
   can find in a thousand evaluations;
 * **paper settings, straight-line start** — the same rules in Pareto mode, started from
-  :class:`~pymoo_abc.cli.straight.StraightLineSampling` (waypoints on each robot's straight
+  :class:`~problems.StraightLineSampling` (waypoints on each robot's straight
   start-target line plus Gaussian noise, for each of :data:`STRAIGHT_SIGMAS` and
   :data:`STRAIGHT_WAYPOINTS`): the start such papers most plausibly used;
 * **our defaults** — ``pymoo-abc solve``'s defaults (``amoabc``, 3000 evaluations, seeded).
@@ -34,6 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from problems import StraightLineSampling
 from problems.trajectory import polyline_lengths
 
 from .errors import CliError
@@ -51,7 +52,6 @@ from .progress import Progress
 from .report import SET_TITLES, SETS, arena_section, case2_note, headline_row, plot_best, render
 from .run import Outcome, Task
 from .store import atomic_write_text
-from .straight import StraightLineSampling
 
 __all__ = ["ARENAS", "SETS", "SET_TITLES", "best_of", "reproduce", "run_reproduce", "tasks_for"]
 

@@ -1,9 +1,10 @@
-"""The straight-line start of the reproduction: waypoints on the start-target line, plus noise.
+"""A straight-line start: waypoints on each robot's start-target line, plus Gaussian noise.
 
 The start that papers on waypoint path planning most plausibly used: every robot's interior
 waypoints evenly spaced on the straight segment from its start to its target, each coordinate
 moved by Gaussian noise of standard deviation ``sigma`` (arena units) and clipped to the arena's
-bounds. Nothing here knows the obstacles.
+bounds. Nothing here knows the obstacles. ``pymoo-abc reproduce`` uses it as the start that the
+paper most plausibly used.
 """
 
 from __future__ import annotations
@@ -13,7 +14,9 @@ from typing import Any
 import numpy as np
 from pymoo.core.sampling import Sampling
 
-from pymoo_abc.validation import check_number
+from .validation import check_number
+
+__all__ = ["StraightLineSampling", "straight_paths"]
 
 
 def straight_paths(starts: np.ndarray, targets: np.ndarray, n_waypoints: int) -> np.ndarray:
