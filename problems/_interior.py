@@ -188,13 +188,31 @@ def _pairs_length(
     """Fraction of each segment inside the region, from its (segment, row) pairs."""
     width = pe.vx.shape[1]
     per = max(1, BLOCK // width)
-    found_s: list[np.ndarray] = []
-    found_t: list[np.ndarray] = []
-    found_l: list[np.ndarray | None] = []
-    found_r: list[np.ndarray | None] = []
+    found: list[tuple] = []  # per block: segments, parameters, left / right flags (or None)
     overlap = np.zeros(n_seg)
-    any_on = False
-    # edge table: row g = (x, y) of flat vertex g and of vertex g + 1 (one take per edge set)
+    ends = _edge_ends(pe)
+    for k0 in range(0, len(sp), per):
+        block = _block_crossings(sp[k0 : k0 + per], rp[k0 : k0 + per], seg, pe, ends, overlap)
+        if block is not None:
+            found.append(block)
+    if not found:
+        return np.zeros(n_seg)
+    s = np.concatenate([b[0] for b in found])
+    c = np.clip(np.concatenate([b[1] for b in found]), 0.0, 1.0)
+    order = np.argsort(s + 1j * c)  # lexicographic: by segment, then parameter
+    s = s.take(order)
+    c = c.take(order)
+    if all(b[2] is None for b in found):  # no on-line vertex: both shifted lines agree
+        return _alternating_sum(s, c, None, n_seg)
+    total = -overlap
+    for k in (2, 3):  # the line shifted to the left, then to the right
+        f = np.concatenate([np.ones(len(b[1]), bool) if b[k] is None else b[k] for b in found])
+        total += _alternating_sum(s, c, f.take(order), n_seg)
+    return np.maximum(total, 0.0) * 0.5
+
+
+def _edge_ends(pe: PreparedEdges) -> np.ndarray:
+    """Row ``g``: ``(x, y)`` of flat vertex ``g`` and of vertex ``g + 1`` (one take per edge)."""
     pvx, pvy = pe.vx.ravel(), pe.vy.ravel()
     ends = np.empty((len(pvx), 4))
     ends[:, 0] = pvx
@@ -202,76 +220,59 @@ def _pairs_length(
     ends[:-1, 2] = pvx[1:]
     ends[:-1, 3] = pvy[1:]
     ends[-1, 2:] = ends[-1, :2]
-    for k0 in range(0, len(sp), per):
-        s = sp[k0 : k0 + per]
-        r = rp[k0 : k0 + per]
-        rows = seg.table.take(s, axis=0)
-        # |d| * signed distance of each vertex to the segment's line: dx vy - dy vx - c0
-        c = pe.vy.take(r, axis=0)
-        c *= rows[:, 2:3]
-        w = pe.vx.take(r, axis=0)
-        w *= rows[:, 3:4]
-        c -= w
-        c -= rows[:, 5:6]
-        tol = rows[:, 6:7]
-        above_l = c > tol  # on-line vertices count as below
-        np.abs(c, out=w)
-        on = w <= tol  # within tol of the line
-        chunk_on = bool(on.any())
-        if chunk_on:
-            any_on = True
-            above_r = above_l | on  # ... or as above
-            x_l = above_l[:, 1:] != above_l[:, :-1]
-            x_r = above_r[:, 1:] != above_r[:, :-1]
-            f = np.flatnonzero(x_l | x_r)
-            col = np.flatnonzero(on[:, 1:] & on[:, :-1])  # edges lying on the line
-            if len(col):
-                ic = col // (width - 1)
-                gv = r.take(ic) * width + (col - ic * (width - 1))  # vertex index in pe.vx
-                sc = s.take(ic)
-                ta, tb = _params(rows.take(ic, axis=0), ends.take(gv, axis=0))
-                ov = np.clip(np.maximum(ta, tb), 0, 1) - np.clip(np.minimum(ta, tb), 0, 1)
-                overlap += np.bincount(sc, weights=ov, minlength=n_seg)
-        else:
-            f = np.flatnonzero(above_l[:, 1:] != above_l[:, :-1])
-        if len(f) == 0:
-            continue
-        i = f // (width - 1)
-        va = f + i  # flat index of the edge's first vertex in the (pairs, width) block
-        gv = r.take(i) * width + (f - i * (width - 1))  # ... and in pe.vx
-        si = s.take(i)
-        cf = c.ravel()
-        ca = cf.take(va)
-        cb = cf.take(va + 1)
-        ta, tb = _params(rows.take(i, axis=0), ends.take(gv, axis=0))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = (ca * tb - cb * ta) / (ca - cb)
-        if chunk_on:  # snap on-line vertices: use their own parameter
-            onf = on.ravel()
-            t = np.where(onf.take(va), ta, np.where(onf.take(va + 1), tb, t))
-            found_l.append(x_l.ravel().take(f))
-            found_r.append(x_r.ravel().take(f))
-        else:
-            found_l.append(None)
-            found_r.append(None)
-        found_s.append(si)
-        found_t.append(t)
-    if not found_s:
-        return np.zeros(n_seg)
-    s = np.concatenate(found_s)
-    c = np.clip(np.concatenate(found_t), 0.0, 1.0)
-    order = np.argsort(s + 1j * c)  # lexicographic: by segment, then parameter
-    s = s.take(order)
-    c = c.take(order)
-    if not any_on:  # both shifted lines see the same crossings and there is no overlap
-        return _alternating_sum(s, c, None, n_seg)
-    total = -overlap
-    for flags in (found_l, found_r):
-        f = np.concatenate(
-            [np.ones(len(t), bool) if x is None else x for x, t in zip(flags, found_t, strict=True)]
-        ).take(order)
-        total += _alternating_sum(s, c, f, n_seg)
-    return np.maximum(total, 0.0) * 0.5
+    return ends
+
+
+def _block_crossings(s, r, seg: _Segments, pe: PreparedEdges, ends: np.ndarray, overlap):
+    """Crossings of one block of (segment, row) pairs: ``(segments, t, left, right)`` or None.
+
+    ``left`` / ``right`` flag which crossings each shifted line sees (None: all, no vertex on
+    a line in this block). The length shared with collinear edges is added to ``overlap``.
+    """
+    width = pe.vx.shape[1]
+    rows = seg.table.take(s, axis=0)
+    # |d| * signed distance of each vertex to the segment's line: dx vy - dy vx - c0
+    c = pe.vy.take(r, axis=0)
+    c *= rows[:, 2:3]
+    w = pe.vx.take(r, axis=0)
+    w *= rows[:, 3:4]
+    c -= w
+    c -= rows[:, 5:6]
+    tol = rows[:, 6:7]
+    above_l = c > tol  # on-line vertices count as below
+    np.abs(c, out=w)
+    on = w <= tol  # within tol of the line
+    chunk_on = bool(on.any())
+    if chunk_on:
+        above_r = above_l | on  # ... or as above
+        x_l = above_l[:, 1:] != above_l[:, :-1]
+        x_r = above_r[:, 1:] != above_r[:, :-1]
+        f = np.flatnonzero(x_l | x_r)
+        col = np.flatnonzero(on[:, 1:] & on[:, :-1])  # edges lying on the line
+        if len(col):
+            ic = col // (width - 1)
+            gv = r.take(ic) * width + (col - ic * (width - 1))  # vertex index in pe.vx
+            ta, tb = _params(rows.take(ic, axis=0), ends.take(gv, axis=0))
+            ov = np.clip(np.maximum(ta, tb), 0, 1) - np.clip(np.minimum(ta, tb), 0, 1)
+            overlap += np.bincount(s.take(ic), weights=ov, minlength=len(overlap))
+    else:
+        f = np.flatnonzero(above_l[:, 1:] != above_l[:, :-1])
+    if len(f) == 0:
+        return None
+    i = f // (width - 1)
+    va = f + i  # flat index of the edge's first vertex in the (pairs, width) block
+    gv = r.take(i) * width + (f - i * (width - 1))  # ... and in pe.vx
+    cf = c.ravel()
+    ca = cf.take(va)
+    cb = cf.take(va + 1)
+    ta, tb = _params(rows.take(i, axis=0), ends.take(gv, axis=0))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (ca * tb - cb * ta) / (ca - cb)
+    if not chunk_on:
+        return s.take(i), t, None, None
+    onf = on.ravel()  # snap on-line vertices: use their own parameter
+    t = np.where(onf.take(va), ta, np.where(onf.take(va + 1), tb, t))
+    return s.take(i), t, x_l.ravel().take(f), x_r.ravel().take(f)
 
 
 def _alternating_sum(
