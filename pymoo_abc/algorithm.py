@@ -62,6 +62,7 @@ from pymoo_abc.phi import PhiRule, get_phi
 from pymoo_abc.search import (
     REPAIRS,
     auto_dim_rate,
+    live_dims,
     move_mask,
     neighbour_move,
     partners,
@@ -492,10 +493,10 @@ class AMOABC(Algorithm):
         if self.phase == EMPLOYED and self.phi.needs_fitness:
             self._source_fitness()
         X = X_src[parents]
-        partner = X_src[partners(parents, self.n_sources, rng)]
+        partner = X_src[self._partners(parents)]
         shape = (len(parents), n_var)
         phi = self.phi(self, shape)
-        mask = move_mask(len(parents), n_var, self.dim_rate_, rng)
+        mask = move_mask(len(parents), n_var, self.dim_rate_, rng, live_dims(X, partner))
         guide = psi = None
         if self.guidance > 0 or (self.segment_rate > 0 and self.segment_guidance > 0):
             guide = self._guides(len(parents))
@@ -505,6 +506,20 @@ class AMOABC(Algorithm):
         if self.segment_rate > 0:
             V = self._segment_moves(V, X, partner, guide)
         return repair_bounds(V, X, self.xl, self.xu, self.repair, rng)
+
+    def _partners(self, parents: np.ndarray) -> np.ndarray:
+        """Random partners ``k != i``; one equal to its parent (no step) is redrawn, twice at most.
+
+        Random numbers beyond the first draw are used only when some partner is such a copy.
+        """
+        rng, X_src = self.random_state, self._X
+        k = partners(parents, self.n_sources, rng)
+        for _ in range(2):
+            same = np.flatnonzero(np.all(X_src[k] == X_src[parents], axis=1))
+            if len(same) == 0:
+                break
+            k[same] = partners(parents[same], self.n_sources, rng)
+        return k
 
     def _segment_moves(self, V, X, partner, guide) -> np.ndarray:
         """Turn a ``segment_rate`` share of the rows of ``V`` into segment moves.
@@ -519,10 +534,11 @@ class AMOABC(Algorithm):
             return V
         n, n_var = len(rows), X.shape[1]
         phi = np.broadcast_to(self.phi(self, (n, n_var)), (n, n_var))[:, :1]
-        mask = segment_mask(n, n_var, rng)
-        g = psi = None
-        if guide is not None and self.segment_guidance > 0:
-            g, psi = guide[rows], rng.uniform(0.0, self.segment_guidance, size=(n, 1))
+        g = guide[rows] if guide is not None and self.segment_guidance > 0 else None
+        mask = segment_mask(n, n_var, rng, live_dims(X[rows], partner[rows], g))
+        psi = None
+        if g is not None:
+            psi = rng.uniform(0.0, self.segment_guidance, size=(n, 1))
         V = V.copy()
         V[rows] = neighbour_move(X[rows], partner[rows], phi, mask, g, psi)
         return V

@@ -50,15 +50,61 @@ def auto_dim_rate(n_var: int) -> float:
 
 
 def move_mask(
-    n: int, n_var: int, dim_rate: float, random_state: np.random.Generator
+    n: int,
+    n_var: int,
+    dim_rate: float,
+    random_state: np.random.Generator,
+    live: np.ndarray | None = None,
 ) -> np.ndarray:
-    """Boolean mask ``(n, n_var)``: each entry ``True`` w.p. ``dim_rate``, one per row at least."""
+    """Boolean mask ``(n, n_var)``: each entry ``True`` w.p. ``dim_rate``, one per row at least.
+
+    ``live`` (bool, ``(n, n_var)``) marks the dimensions in which a row's step is not zero
+    (:func:`live_dims`). The one forced dimension of a row is then drawn among its live ones,
+    so that a move changes something wherever it can; rows whose draw is live already, and
+    rows with no live dimension, keep their draw (no further random numbers are used).
+    """
     mask = random_state.random((n, n_var)) < dim_rate
-    mask[np.arange(n), random_state.integers(0, n_var, size=n)] = True
+    forced = random_state.integers(0, n_var, size=n)
+    if live is not None:
+        forced = _redraw_dead(forced, live, random_state)
+    mask[np.arange(n), forced] = True
     return mask
 
 
-def segment_mask(n: int, n_var: int, random_state: np.random.Generator) -> np.ndarray:
+def live_dims(
+    X: np.ndarray, partner: np.ndarray, guide: np.ndarray | None = None
+) -> np.ndarray:
+    """Dimensions in which the move of :func:`neighbour_move` can change ``X``.
+
+    ``x_j != x_kj``, or ``a_j != x_j`` with a guide: elsewhere both terms are zero.
+    """
+    live = X != partner
+    if guide is not None:
+        live |= guide != X
+    return live
+
+
+def _redraw_dead(dim: np.ndarray, live: np.ndarray, random_state: np.random.Generator):
+    """``dim`` with each entry that is not live replaced by a uniform live one of its row."""
+    dead = ~live[np.arange(len(dim)), dim] & live.any(axis=1)
+    if not dead.any():
+        return dim
+    redo = np.flatnonzero(dead)
+    dim = dim.copy()
+    dim[redo] = _pick_live(live[redo], random_state)
+    return dim
+
+
+def _pick_live(live: np.ndarray, random_state: np.random.Generator) -> np.ndarray:
+    """One uniformly drawn live dimension per row (rows with at least one)."""
+    key = random_state.random(live.shape)
+    key[~live] = -1.0
+    return key.argmax(axis=1)
+
+
+def segment_mask(
+    n: int, n_var: int, random_state: np.random.Generator, live: np.ndarray | None = None
+) -> np.ndarray:
     """Boolean mask ``(n, n_var)``, each row ``True`` on one contiguous run ``[s, e)``.
 
     The two cut points are distinct draws from ``0..n_var`` (those of a two-point crossover),
@@ -66,6 +112,9 @@ def segment_mask(n: int, n_var: int, random_state: np.random.Generator) -> np.nd
     is ``s <= j < e`` with ``(s, e)`` uniform over the ``n_var (n_var + 1) / 2`` pairs
     ``0 <= s < e <= n_var``, except that ``(0, n_var)`` is replaced by ``(1, n_var)`` or
     ``(0, n_var - 1)`` with equal probability. The run's mean length is about ``n_var / 3``.
+
+    With ``live`` (see :func:`move_mask`), a run holding no live dimension of a row that has
+    some is slid, keeping its length, to cover a uniformly drawn live one.
     """
     if n_var < 1:
         raise ValueError(f"n_var: expected a positive integer, got {n_var}")
@@ -80,7 +129,18 @@ def segment_mask(n: int, n_var: int, random_state: np.random.Generator) -> np.nd
     s = np.where(whole & first, 1, s)
     e = np.where(whole & ~first, n_var - 1, e)
     j = np.arange(n_var)
-    return (j >= s[:, None]) & (j < e[:, None])
+    mask = (j >= s[:, None]) & (j < e[:, None])
+    if live is None:
+        return mask
+    dead = ~np.any(mask & live, axis=1) & live.any(axis=1)
+    if not dead.any():
+        return mask
+    redo = np.flatnonzero(dead)
+    at = _pick_live(live[redo], random_state)
+    size = (e - s)[redo]
+    start = np.clip(at - random_state.integers(0, size), 0, n_var - size)
+    mask[redo] = (j >= start[:, None]) & (j < (start + size)[:, None])
+    return mask
 
 
 def partners(parents: np.ndarray, n_sources: int, random_state: np.random.Generator) -> np.ndarray:

@@ -55,3 +55,33 @@ def test_auto_dim_rate_rule():
     assert auto_dim_rate(200) == 1 / 200
     with pytest.raises(ValueError, match="n_var"):
         auto_dim_rate(0)
+
+
+def test_forced_dimension_is_live_where_the_row_has_one():
+    rng = np.random.default_rng(3)
+    live = np.zeros((500, 40), bool)
+    live[:, 7] = True  # one live dimension per row
+    live[::2, 30] = True
+    live[-5:] = False  # rows with nothing live keep their draw
+    m = move_mask(500, 40, 0.0, rng, live)
+    assert np.all(m.sum(axis=1) == 1)
+    assert np.all((m & live)[:-5].any(axis=1))  # every move changes something
+    # among two live dimensions the forced one is drawn uniformly
+    picked_30 = m[:-5:2, 30].mean()
+    assert 0.35 < picked_30 < 0.65
+
+
+def test_live_masks_use_no_extra_random_numbers_when_every_draw_is_live():
+    live = np.ones((50, 9), bool)
+    a = move_mask(50, 9, 0.1, np.random.default_rng(5), live)
+    b = move_mask(50, 9, 0.1, np.random.default_rng(5))
+    assert np.array_equal(a, b)
+
+
+def test_live_dims_of_partner_and_guide():
+    from pymoo_abc.search import live_dims
+
+    X = np.array([[0.0, 1.0, 2.0]])
+    assert live_dims(X, X).tolist() == [[False, False, False]]
+    assert live_dims(X, X + [0, 1, 0]).tolist() == [[False, True, False]]
+    assert live_dims(X, X, X + [1, 0, 0]).tolist() == [[True, False, False]]

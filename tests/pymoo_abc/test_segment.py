@@ -189,3 +189,39 @@ def test_best_sources_ranks_feasible_fronts_then_violation():
     assert set(order[:2]) == {1, 3} and order[2] == 2  # boundary points first
     assert list(order[3:]) == [7, 0, 5, 4, 6]
     assert list(best_sources(F, CV, 3)) == list(order[:3])
+
+
+def test_segment_mask_slides_onto_a_live_dimension():
+    rng = np.random.default_rng(2)
+    live = np.zeros((400, 30), bool)
+    live[:, 25] = True
+    m = segment_mask(400, 30, rng, live)
+    assert np.all((m & live).any(axis=1))
+    # still one contiguous run per row, of the length first drawn (never all 30)
+    d = np.diff(np.pad(m.astype(int), ((0, 0), (1, 1))), axis=1)
+    assert np.all((d == 1).sum(axis=1) == 1) and np.all(m.sum(axis=1) < 30)
+    same = segment_mask(400, 30, np.random.default_rng(2), np.ones((400, 30), bool))
+    assert np.array_equal(same, segment_mask(400, 30, np.random.default_rng(2)))
+
+
+def test_no_null_moves_when_sources_are_copies():
+    """Sources that agree in most variables still give moves that change something."""
+
+    class TwoSpheres(Problem):
+        def __init__(self):
+            super().__init__(n_var=50, n_obj=2, xl=-1.0, xu=1.0)
+
+        def _evaluate(self, x, out, *args, **kwargs):
+            out["F"] = np.column_stack([(x**2).sum(axis=1), ((x - 0.5) ** 2).sum(axis=1)])
+
+    X = np.zeros((20, 50))
+    X[10:, :2] = np.linspace(0.1, 0.5, 10)[:, None]  # half the sources differ in 2 variables
+    nulls = []
+    for seed in range(1, 6):
+        algo = AMOABC(n_sources=20, sampling=X, n_initial=20, dim_rate=0.0, guidance=0.0)
+        algo.setup(TwoSpheres(), seed=seed)
+        algo.next()  # the initial sample becomes the sources
+        V = algo._neighbours(np.arange(20))
+        nulls.append(np.all(V == algo._X, axis=1).mean())
+    # a random dimension would miss both live ones 96 % of the time; measured 0.0-0.1
+    assert np.mean(nulls) < 0.3
