@@ -493,7 +493,7 @@ class AMOABC(Algorithm):
         if self.phase == EMPLOYED and self.phi.needs_fitness:
             self._source_fitness()
         X = X_src[parents]
-        partner = X_src[self._partners(parents)]
+        partner = X_src[partners(parents, self.n_sources, rng)]
         shape = (len(parents), n_var)
         phi = self.phi(self, shape)
         mask = move_mask(len(parents), n_var, self.dim_rate_, rng, live_dims(X, partner))
@@ -506,20 +506,6 @@ class AMOABC(Algorithm):
         if self.segment_rate > 0:
             V = self._segment_moves(V, X, partner, guide)
         return repair_bounds(V, X, self.xl, self.xu, self.repair, rng)
-
-    def _partners(self, parents: np.ndarray) -> np.ndarray:
-        """Random partners ``k != i``; one equal to its parent (no step) is redrawn, twice at most.
-
-        Random numbers beyond the first draw are used only when some partner is such a copy.
-        """
-        rng, X_src = self.random_state, self._X
-        k = partners(parents, self.n_sources, rng)
-        for _ in range(2):
-            same = np.flatnonzero(np.all(X_src[k] == X_src[parents], axis=1))
-            if len(same) == 0:
-                break
-            k[same] = partners(parents[same], self.n_sources, rng)
-        return k
 
     def _segment_moves(self, V, X, partner, guide) -> np.ndarray:
         """Turn a ``segment_rate`` share of the rows of ``V`` into segment moves.

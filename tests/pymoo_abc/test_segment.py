@@ -215,7 +215,7 @@ def test_no_null_moves_when_sources_are_copies():
             out["F"] = np.column_stack([(x**2).sum(axis=1), ((x - 0.5) ** 2).sum(axis=1)])
 
     X = np.zeros((20, 50))
-    X[10:, :2] = np.linspace(0.1, 0.5, 10)[:, None]  # half the sources differ in 2 variables
+    X[:, :2] = np.linspace(0.1, 0.5, 20)[:, None]  # the sources differ in 2 variables only
     nulls = []
     for seed in range(1, 6):
         algo = AMOABC(n_sources=20, sampling=X, n_initial=20, dim_rate=0.0, guidance=0.0)
@@ -223,5 +223,6 @@ def test_no_null_moves_when_sources_are_copies():
         algo.next()  # the initial sample becomes the sources
         V = algo._neighbours(np.arange(20))
         nulls.append(np.all(V == algo._X, axis=1).mean())
-    # a random dimension would miss both live ones 96 % of the time; measured 0.0-0.1
-    assert np.mean(nulls) < 0.3
+    # a random dimension misses both live ones 96 % of the time (0.9-1.0 of the moves were
+    # null before); now every move changes one of them
+    assert np.mean(nulls) == 0.0
