@@ -24,6 +24,7 @@ import numpy as np
 from .errors import CliError
 from .options import MAX_N_EVAL, MAX_RUNS, MAX_SEEDS, MAX_WORKERS, BenchOptions, cpu_workers
 from .progress import Progress
+from .reference import front_bounds, hv_scale
 from .registry import get_algorithm_spec, get_problem_spec, is_arena_file
 from .run import Outcome, Task, run_task
 from .store import (
@@ -59,8 +60,10 @@ def fix_references(problems: list[str], out: Path) -> dict:
     """Compute (or check) every problem's reference point and write ``reference.json`` first.
 
     An existing ``reference.json`` is kept and merged (entries of other problems are never
-    dropped); a problem already in it must get the same point (otherwise the directory holds
-    results judged differently and a CliError says so). The file is replaced atomically.
+    dropped); a problem already in it must get the same point, HV divisor and number of variables
+    (otherwise the directory holds results judged differently, or of another problem, and a
+    CliError says so). Suite problems also record the ideal and nadir that normalise their HV
+    (:func:`~pymoo_abc.cli.reference.hv_scale`). The file is replaced atomically.
     """
     path = out / "reference.json"
     refs = _read_json(path) if path.exists() else {}
@@ -79,12 +82,12 @@ def fix_references(problems: list[str], out: Path) -> dict:
         }
         if spec.is_arena:
             entry["n_waypoints"] = int(problem.n_waypoints)
+        bounds = front_bounds(spec)
+        if bounds is not None:
+            entry["ideal"], entry["nadir"] = ([float(v) for v in b] for b in bounds[:2])
         old = refs.get(spec.name)
-        if old is not None and not np.allclose(old["ref_point"], entry["ref_point"], rtol=1e-12):
-            raise CliError(
-                f"{path}: problem {spec.name} has reference point {old['ref_point']} but now "
-                f"gives {entry['ref_point']}; use a new --out directory"
-            )
+        if old is not None:
+            _check_same_judging(path, spec.name, old, entry)
         new[spec.name] = old or entry
     if path.exists():  # merge with what is on disk now, never drop an entry
         refs = _read_json(path)
@@ -92,6 +95,19 @@ def fix_references(problems: list[str], out: Path) -> dict:
     if merged != refs or not path.exists():
         atomic_write_json(path, merged)
     return merged
+
+
+def _check_same_judging(path: Path, name: str, old: dict, entry: dict) -> None:
+    """A CliError unless ``old`` (on disk) judges runs as ``entry`` (now) does."""
+    if not np.allclose(old["ref_point"], entry["ref_point"], rtol=1e-12):
+        what = f"reference point {old['ref_point']} but now gives {entry['ref_point']}"
+    elif not np.isclose(hv_scale(old), hv_scale(entry), rtol=1e-12):
+        what = f"HV divisor {hv_scale(old)} but now has {hv_scale(entry)}"
+    elif old.get("n_var", entry["n_var"]) != entry["n_var"]:
+        what = f"{old['n_var']} variables but now has {entry['n_var']}"
+    else:
+        return
+    raise CliError(f"{path}: problem {name} has {what}; use a new --out directory")
 
 
 def check_budget(out: Path, n_eval: int, sampling: str = "prioritized") -> None:
@@ -297,6 +313,7 @@ def _plan(pspecs, aspecs, seeds, n_eval, refs, done, sampling, checkpoints) -> l
                     continue
                 task = Task(source, a.name, seed, n_eval, refs[ps.name]["ref_point"])
                 task.name, task.sampling = ps.name, sampling
+                task.hv_scale = hv_scale(refs[ps.name])
                 if checkpoints is not None:
                     task.checkpoints = checkpoints
                 tasks.append(task)

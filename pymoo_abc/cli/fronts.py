@@ -71,10 +71,13 @@ def front_of(algorithm_or_result, problem, penalised: bool) -> tuple[np.ndarray,
     return np.atleast_2d(X)[keep], np.atleast_2d(F)[keep]
 
 
-def hypervolume(F: np.ndarray, ref_point: np.ndarray) -> float:
-    """pymoo's hypervolume of ``F`` (raw objective values) against ``ref_point``; 0 if empty.
+def hypervolume(F: np.ndarray, ref_point: np.ndarray, scale: float = 1.0) -> float:
+    """pymoo's hypervolume of ``F`` (raw objective values) against ``ref_point``, divided by
+    ``scale``; 0 if empty.
 
-    Only the finite rows strictly inside the reference box count.
+    Only the finite rows strictly inside the reference box count. ``scale`` is the volume of the
+    true front's ideal-nadir box for a normalised HV (:func:`~pymoo_abc.cli.reference.hv_scale`;
+    1 leaves the HV raw).
     """
     from pymoo.indicators.hv import HV
 
@@ -87,7 +90,7 @@ def hypervolume(F: np.ndarray, ref_point: np.ndarray) -> float:
     inside = np.all(np.isfinite(F), axis=1) & np.all(F < ref_point, axis=1)
     if not inside.any():
         return 0.0
-    return float(HV(ref_point=np.asarray(ref_point, dtype=float))(F[inside]))
+    return float(HV(ref_point=np.asarray(ref_point, dtype=float))(F[inside])) / scale
 
 
 def igd_plus(F: np.ndarray, pareto_front: np.ndarray | None) -> float:

@@ -120,9 +120,15 @@ class BenchOptions:
 
     @classmethod
     def from_args(cls, args: argparse.Namespace) -> BenchOptions:
-        """The options of a parsed ``bench`` command line."""
+        """The options of a parsed ``bench`` command line (``--suite`` problems first)."""
+        from .registry import suite_problems
+
+        suites = [p for name in _flat(args.suite) for p in suite_problems(name)]
+        problems = (*suites, *_flat(args.problems))
+        if not problems:
+            raise CliError("bench needs --problems or --suite (see `pymoo-abc bench --help`)")
         return cls(
-            _flat(args.problems), _flat(args.algorithms), args.seeds, args.n_eval, args.out,
+            problems, _flat(args.algorithms), args.seeds, args.n_eval, args.out,
             workers=args.workers, scheduler=args.scheduler, progress=not args.no_progress,
             connect_timeout=args.connect_timeout, sampling=args.sampling,
         )  # fmt: skip

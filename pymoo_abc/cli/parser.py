@@ -28,7 +28,7 @@ from .options import (
     SummaryOptions,
 )
 from .paper import ARENAS as PAPER_ARENAS
-from .registry import ALGORITHMS, SAMPLINGS, get_algorithm_spec
+from .registry import ALGORITHMS, SAMPLINGS, SUITES, get_algorithm_spec, suite_problems
 
 
 class _Parser(argparse.ArgumentParser):
@@ -228,8 +228,13 @@ def _add_bench(sub, shared: dict) -> None:
         "same command resumes: finished runs are not run again.",
     )
     b.add_argument(
-        "--problems", "-p", nargs="+", type=_names, required=True,
-        help="arena names/files and pymoo problems (zdt1, dtlz2, ...; see `pymoo-abc list`)",
+        "--problems", "-p", nargs="+", type=_names, default=[],
+        help="arena names/files and pymoo problems (zdt1, dtlz2, wfg1, ...; see `pymoo-abc list`)",
+    )  # fmt: skip
+    b.add_argument(
+        "--suite", nargs="+", type=_resolved_names(suite_problems), default=[], metavar="NAME",
+        help=f"named sets of problems: {', '.join(SUITES)} (standard: all 31); with --problems "
+        "the union runs, the suites' problems first, each problem once",
     )  # fmt: skip
     b.add_argument(
         "--algorithms", "-a", nargs="+", type=_resolved_names(get_algorithm_spec),
@@ -292,6 +297,9 @@ def _list(args: argparse.Namespace) -> int:
 
     print("arenas:     " + " ".join(known_arenas()))
     print("problems:   " + " ".join(PYMOO_PROBLEMS))
+    print("suites:")
+    for name, members in SUITES.items():
+        print(f"  {name:<12} {' '.join(members) if name != 'standard' else 'all of the above'}")
     print("algorithms:")
     for spec in ALGORITHMS.values():
         print(f"  {spec.name:<12} {spec.description}")

@@ -2,14 +2,17 @@
 
 Problems are either arenas (a catalogue name from :func:`problems.list_arenas` or the path of an
 arena file), solved as a :class:`problems.MultiRobotPathProblem` with the arena's own objectives,
-or pymoo multi-objective test problems by name (``zdt1``, ``dtlz2``, ...). Algorithms are AMOABC
-in its variants and pymoo's NSGA-II, MOEA/D and MOPSO-CD.
+or pymoo multi-objective test problems by name (``zdt1``, ``dtlz2``, ``wfg1``, ...; each built with
+the explicit arguments of :data:`PYMOO_TABLE`), also named a suite at a time (:data:`SUITES`).
+Algorithms are AMOABC in its variants and pymoo's NSGA-II, MOEA/D, MOPSO-CD, SMS-EMOA, AGE-MOEA
+(needs numba, the ``agemoea`` extra), SPEA2, NSGA-III, U-NSGA-III and C-TAEA.
 
 Unknown names raise :class:`~pymoo_abc.cli.errors.CliError` listing the known ones.
 """
 
 from __future__ import annotations
 
+import importlib.util
 import os
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -24,16 +27,90 @@ from .errors import CliError, checked
 # pymoo test problems
 # --------------------------------------------------------------------------------------------
 
-#: pymoo multi-objective test problems offered by name: those whose Pareto front pymoo computes
-#: offline (others, e.g. TNK or DTLZ5-7, download theirs, which a benchmark must not depend on).
-PYMOO_PROBLEMS: tuple[str, ...] = (
-    "zdt1", "zdt2", "zdt3", "zdt4", "zdt6",
-    "dtlz1", "dtlz2", "dtlz3", "dtlz4",
-    "bnh", "srn", "truss2d", "mw1", "mw3", "c1dtlz1",
-)  # fmt: skip
 
-#: Problems whose reference point is the fixed 1.1 per objective of the algorithm benchmark.
-UNIT_REFERENCE_PREFIXES: tuple[str, ...] = ("zdt", "dtlz")
+@dataclass(frozen=True)
+class PymooEntry:
+    """A pymoo test problem offered by name.
+
+    Parameters
+    ----------
+    source : str
+        pymoo's name of the problem (:func:`pymoo.problems.get_problem`).
+    kwargs : dict
+        Constructor arguments, explicit even where they are pymoo's defaults.
+    front : {"pymoo", "wfg-linear", "wfg-concave"} or None
+        Where the analytic Pareto front (for IGD+) comes from: pymoo's own, computed offline;
+        pymoo's formula for the linear (WFG3) or concave (WFG4-9) WFG front times the scales
+        ``S``; None when pymoo has none offline (it downloads DTLZ5-7's, TNK's, OSY's and MW7's,
+        and WFG1-8's is a random sample that differs from call to call).
+    """
+
+    source: str
+    kwargs: dict = field(default_factory=dict)
+    front: str | None = "pymoo"
+
+
+#: WFG with 2 objectives and 24 variables: pymoo's position parameter ``k = 4`` (its default for
+#: 2 objectives; pymoo requires ``k >= 4``), so the distance parameter is ``l = 20``.
+WFG_KWARGS = {"n_var": 24, "n_obj": 2, "k": 4}
+
+
+def _table() -> dict[str, PymooEntry]:
+    zdt = {"zdt1": 30, "zdt2": 30, "zdt3": 30, "zdt4": 10, "zdt6": 10}
+    table = {n: PymooEntry(n, {"n_var": v}) for n, v in zdt.items()}
+    for i in range(1, 8):
+        kwargs = {"n_var": 7 if i == 1 else 10, "n_obj": 3}
+        table[f"dtlz{i}"] = PymooEntry(f"dtlz{i}", kwargs, "pymoo" if i <= 4 else None)
+    wfg_fronts = [None, None, "wfg-linear"] + ["wfg-concave"] * 5 + ["pymoo"]
+    for i, front in enumerate(wfg_fronts, start=1):
+        table[f"wfg{i}"] = PymooEntry(f"wfg{i}", dict(WFG_KWARGS), front)
+    for name in ("bnh", "srn", "truss2d"):
+        table[name] = PymooEntry(name)
+    table["tnk"], table["osy"] = PymooEntry("tnk", front=None), PymooEntry("osy", front=None)
+    for name in ("mw1", "mw2", "mw3", "mw7"):
+        table[name] = PymooEntry(name, {"n_var": 15}, None if name == "mw7" else "pymoo")
+    table["c1dtlz1"] = PymooEntry("c1dtlz1", {"n_var": 7, "n_obj": 3})
+    table["c1dtlz1_12"] = PymooEntry("c1dtlz1", {"n_var": 12, "n_obj": 3})
+    table["c2dtlz2"] = PymooEntry("c2dtlz2", {"n_var": 12, "n_obj": 3})
+    return table
+
+
+#: pymoo multi-objective test problems offered by name, with their constructor arguments: DTLZ
+#: with 3 objectives, WFG with 2 objectives and 24 variables, ``c1dtlz1`` with 7 variables (the
+#: issue 10 setting) and ``c1dtlz1_12`` pymoo's default C1-DTLZ1 (12 variables).
+PYMOO_TABLE: dict[str, PymooEntry] = _table()
+
+#: Every pymoo problem name, in the order of :data:`PYMOO_TABLE`.
+PYMOO_PROBLEMS: tuple[str, ...] = tuple(PYMOO_TABLE)
+
+_CONSTRAINED = ("bnh", "tnk", "osy", "mw1", "mw2", "mw3", "mw7", "c1dtlz1", "c1dtlz1_12", "c2dtlz2")
+
+#: Named sets of problems for ``bench --suite``: ``standard`` is all of the others (31 problems).
+SUITES: dict[str, tuple[str, ...]] = {
+    "zdt": ("zdt1", "zdt2", "zdt3", "zdt4", "zdt6"),
+    "dtlz": tuple(f"dtlz{i}" for i in range(1, 8)),
+    "wfg": tuple(f"wfg{i}" for i in range(1, 10)),
+    "constrained": _CONSTRAINED,
+}
+SUITES["standard"] = tuple(n for names in SUITES.values() for n in names)
+
+
+def suite_problems(name: str) -> tuple[str, ...]:
+    """The problems of suite ``name`` (case is ignored); an unknown name raises a CliError."""
+    names = SUITES.get(name.lower())
+    if names is None:
+        raise CliError(f"unknown suite {name!r}; known suites: {', '.join(SUITES)}")
+    return names
+
+
+def _wfg_front(problem, shape: str) -> np.ndarray:
+    """pymoo's formula of a linear or concave WFG front: Das-Dennis directions (on the sphere for
+    concave) times the scales ``S`` (active in pymoo for WFG9, commented out for WFG3-8)."""
+    from pymoo.problems.many import generic_sphere, get_ref_dirs
+
+    dirs = get_ref_dirs(problem.n_obj)
+    return (dirs if shape == "wfg-linear" else generic_sphere(dirs)) * problem.S
+
 
 #: Default number of interior waypoints per robot of an arena problem (raised when an exact
 #: shortest path has more corners, see :func:`default_waypoints`).
@@ -128,7 +205,8 @@ class ProblemSpec:
         if self.kind == "pymoo":
             from pymoo.problems import get_problem
 
-            return get_problem(self.source)
+            entry = PYMOO_TABLE[self.source]
+            return get_problem(entry.source, **entry.kwargs)
         from problems import MultiRobotPathProblem, shortest_path
 
         arena = load_arena_cli(self.source)
@@ -172,9 +250,21 @@ class ProblemSpec:
 
     # -- judging ---------------------------------------------------------------------------
     def pareto_front(self) -> np.ndarray | None:
-        """The analytic Pareto front (pymoo problems), None when unknown (arenas)."""
-        if self.is_arena:
+        """The analytic Pareto front (pymoo problems, cached), None when unknown.
+
+        Never downloads: problems whose front pymoo would fetch from the network, or sample at
+        random, have none here (:attr:`PymooEntry.front`), and neither have arenas.
+        """
+        if "front" not in self._cache:
+            self._cache["front"] = self._pareto_front()
+        return self._cache["front"]
+
+    def _pareto_front(self) -> np.ndarray | None:
+        front = None if self.is_arena else PYMOO_TABLE[self.source].front
+        if front is None:
             return None
+        if front != "pymoo":
+            return _wfg_front(self.build(), front)
         try:
             pf = self.build().pareto_front()
         except Exception:  # noqa: BLE001 - some pymoo problems have none
@@ -255,12 +345,29 @@ class AlgorithmSpec:
     penalty : bool
         Run constrained problems through :class:`~pymoo_abc.cli.penalty.PenaltyOnAllObjectives`
         (the algorithm has no constraint handling) and judge its front on the original problem.
+    needs : tuple of (str, str) or None
+        ``(module, extra)``: an optional package the algorithm imports and the ``pymoo-abc``
+        extra that installs it; :func:`get_algorithm_spec` refuses the name without it.
     """
 
     name: str
     description: str
     factory: Callable
     penalty: bool = False
+    needs: tuple[str, str] | None = None
+
+    def missing(self) -> str | None:
+        """One line naming the missing optional package and its extra, None when all is there."""
+        if self.needs is None:
+            return None
+        module, extra = self.needs
+        try:
+            found = importlib.util.find_spec(module) is not None
+        except (ImportError, ValueError):  # a module set to None in sys.modules
+            found = False
+        if found:
+            return None
+        return f"algorithm {self.name} needs {module}: pip install 'pymoo-abc[{extra}]'"
 
     def build(self, n_obj: int, sampling=None, **options):
         """A fresh algorithm instance for a problem with ``n_obj`` objectives."""
@@ -293,7 +400,10 @@ def _nsga2(n_obj: int, sampling, **options):
 
 
 def moead_ref_dirs(n_obj: int) -> np.ndarray:
-    """pymoo's Das-Dennis reference directions: 100 for 2 objectives, 91 for 3, else ~100."""
+    """pymoo's Das-Dennis reference directions: 100 for 2 objectives, 91 for 3, else ~100.
+
+    The directions (and so the population) of MOEA/D, NSGA-III, U-NSGA-III and C-TAEA.
+    """
     from pymoo.util.ref_dirs import get_reference_directions
 
     partitions = {2: 99, 3: 12, 4: 6, 5: 4}.get(n_obj, 3)
@@ -304,6 +414,42 @@ def _moead(n_obj: int, sampling, **options):
     from pymoo.algorithms.moo.moead import MOEAD
 
     return MOEAD(**{"ref_dirs": moead_ref_dirs(n_obj), **_sampling_kw(sampling), **options})
+
+
+def _smsemoa(n_obj: int, sampling, **options):
+    from pymoo.algorithms.moo.sms import SMSEMOA
+
+    return SMSEMOA(**{"pop_size": 100, **_sampling_kw(sampling), **options})
+
+
+def _agemoea(n_obj: int, sampling, **options):
+    from pymoo.algorithms.moo.age import AGEMOEA
+
+    return AGEMOEA(**{"pop_size": 100, **_sampling_kw(sampling), **options})
+
+
+def _spea2(n_obj: int, sampling, **options):
+    from pymoo.algorithms.moo.spea2 import SPEA2
+
+    return SPEA2(**{"pop_size": 100, **_sampling_kw(sampling), **options})
+
+
+def _nsga3(n_obj: int, sampling, **options):
+    from pymoo.algorithms.moo.nsga3 import NSGA3
+
+    return NSGA3(**{"ref_dirs": moead_ref_dirs(n_obj), **_sampling_kw(sampling), **options})
+
+
+def _unsga3(n_obj: int, sampling, **options):
+    from pymoo.algorithms.moo.unsga3 import UNSGA3
+
+    return UNSGA3(**{"ref_dirs": moead_ref_dirs(n_obj), **_sampling_kw(sampling), **options})
+
+
+def _ctaea(n_obj: int, sampling, **options):
+    from pymoo.algorithms.moo.ctaea import CTAEA
+
+    return CTAEA(**{"ref_dirs": moead_ref_dirs(n_obj), **_sampling_kw(sampling), **options})
 
 
 def _mopso_cd(n_obj: int, sampling, **options):
@@ -319,6 +465,21 @@ _RULE_TEXT = {
     "amoabc2": "AMOABC with the paper's rule 2 (Eq. 11), other settings default",
     "amoabc3": "AMOABC with the paper's rule 3 (Eqs. 12-13), other settings default",
 }
+
+
+_DIRS = "Das-Dennis directions, population = directions (100 for 2 objectives, 91 for 3)"
+
+#: pymoo's strongest peers (issue 10): name, description, factory, optional package. None needs
+#: a penalty: pymoo's survival of each ranks feasible solutions first, then by violation.
+_PEERS = [
+    ("smsemoa", "pymoo SMS-EMOA, population 100", _smsemoa, None),
+    ("agemoea", "pymoo AGE-MOEA, population 100 (needs numba)", _agemoea, ("numba", "agemoea")),
+    ("spea2", "pymoo SPEA2, population and archive 100", _spea2, None),
+    ("nsga3", f"pymoo NSGA-III, {_DIRS}", _nsga3, None),
+    ("unsga3", f"pymoo U-NSGA-III, {_DIRS}", _unsga3, None),
+    ("ctaea", f"pymoo C-TAEA (made for constrained problems, runs unconstrained ones), {_DIRS}",
+     _ctaea, None),
+]  # fmt: skip
 
 
 def _build_algorithms() -> dict[str, AlgorithmSpec]:
@@ -344,6 +505,8 @@ def _build_algorithms() -> dict[str, AlgorithmSpec]:
         _mopso_cd,
         penalty=True,
     )
+    for name, text, factory, needs in _PEERS:
+        algos[name] = AlgorithmSpec(name, text, factory, needs=needs)
     return algos
 
 
@@ -352,8 +515,15 @@ ALGORITHMS: dict[str, AlgorithmSpec] = _build_algorithms()
 
 
 def get_algorithm_spec(name: str) -> AlgorithmSpec:
-    """Resolve an algorithm name; unknown names raise a CliError listing the known ones."""
+    """Resolve an algorithm name; unknown names raise a CliError listing the known ones.
+
+    An algorithm whose optional package is missing (:meth:`AlgorithmSpec.missing`) raises a
+    CliError naming the extra to install.
+    """
     spec = ALGORITHMS.get(name.lower())
     if spec is None:
         raise CliError(f"unknown algorithm {name!r}; known algorithms: {', '.join(ALGORITHMS)}")
+    missing = spec.missing()
+    if missing is not None:
+        raise CliError(missing)
     return spec

@@ -30,6 +30,9 @@ class Task:
         pymoo seed and evaluation budget (``("n_eval", n_eval)`` termination).
     ref_point : list of float or None
         Hypervolume reference point (None: no HV, e.g. in ``solve``).
+    hv_scale : float
+        Divisor of every HV (the true front's ideal-nadir volume of a normalised HV, see
+        :func:`~pymoo_abc.cli.reference.hv_scale`; 1: raw HV).
     objectives : list of str or None
         Arena objectives override.
     n_waypoints : int or None
@@ -60,6 +63,7 @@ class Task:
     sampling: str = "prioritized"
     n_gen: int | None = None
     options: dict = field(default_factory=dict)
+    hv_scale: float = 1.0
 
     @property
     def label(self) -> str:
@@ -116,14 +120,17 @@ class HVHistory(Callback):
         Increasing evaluation counts; each is recorded once the run has passed it.
     penalised : bool
         Whether the algorithm sees a penalised version of ``problem``.
+    scale : float
+        Divisor of the HV (see :attr:`Task.hv_scale`).
     """
 
-    def __init__(self, problem, ref_point, checkpoints, penalised: bool) -> None:
+    def __init__(self, problem, ref_point, checkpoints, penalised: bool, scale=1.0) -> None:
         super().__init__()
         self.problem = problem
         self.ref_point = np.asarray(ref_point, dtype=float)
         self.checkpoints = np.asarray(checkpoints)
         self.penalised = penalised
+        self.scale = scale
         self.next = 0
         self.data = {"history": []}
 
@@ -131,7 +138,7 @@ class HVHistory(Callback):
         n = algorithm.evaluator.n_eval
         if self.next < len(self.checkpoints) and n >= self.checkpoints[self.next]:
             _, F = front_of(algorithm, self.problem, self.penalised)
-            hv = hypervolume(F, self.ref_point)
+            hv = hypervolume(F, self.ref_point, self.scale)
             # one record per checkpoint passed (a generation may pass several)
             while self.next < len(self.checkpoints) and n >= self.checkpoints[self.next]:
                 self.data["history"].append([int(self.checkpoints[self.next]), int(n), hv])
@@ -179,7 +186,8 @@ def run_task(task: Task) -> Outcome:
     callback = None
     if task.ref_point is not None and task.checkpoints > 0:
         cps = np.unique(np.linspace(task.n_eval / task.checkpoints, task.n_eval, task.checkpoints))
-        callback = HVHistory(problem, task.ref_point, np.ceil(cps).astype(int), penalised)
+        cps = np.ceil(cps).astype(int)
+        callback = HVHistory(problem, task.ref_point, cps, penalised, task.hv_scale)
     termination = ("n_gen", task.n_gen) if task.n_gen else ("n_eval", task.n_eval)
     extra = {} if callback is None else {"callback": callback}  # None would replace pymoo's
     res = minimize(
@@ -191,7 +199,7 @@ def run_task(task: Task) -> Outcome:
     hv = float("nan")
     history: list = []
     if task.ref_point is not None:
-        hv = hypervolume(F, np.asarray(task.ref_point))
+        hv = hypervolume(F, np.asarray(task.ref_point), task.hv_scale)
         if callback is not None:
             # the last checkpoint is the budget itself and holds the final front's HV
             history = [h for h in callback.data["history"] if h[0] < task.n_eval]

@@ -140,6 +140,14 @@ def table(data: dict, problems: list[str], algorithms: list[str]) -> str:
     return "\n".join(lines)
 
 
+def _normalisation(entry: dict) -> str:
+    """`` normalised by ideal [...] and nadir [...]`` for an entry that has them, else ``""``."""
+    if entry.get("ideal") is None or entry.get("nadir") is None:
+        return ""
+    ideal, nadir = ([round(v, 6) for v in entry[k]] for k in ("ideal", "nadir"))
+    return f", HV normalised by ideal {ideal} and nadir {nadir}"
+
+
 def box_counts(out: Path, problem: str, algos: dict, ref_point) -> tuple[int, int, int, int]:
     """``(runs, runs with no front point inside the reference box, points, points outside)``.
 
@@ -346,7 +354,7 @@ def write_summary(
         f"p < {ALPHA}). Fronts of MOEA/D on constrained problems are its "
         "penalised runs re-evaluated on the original problem, feasible solutions only. "
         "`n_eval` is the evaluations a run actually used: AMOABC trims its last batch to the "
-        "budget, pymoo's NSGA-II and MOEA/D finish their last generation (at most one "
+        "budget, pymoo's algorithms finish their last generation (at most one "
         "generation more).",
         "",
     ]
@@ -354,7 +362,7 @@ def write_summary(
         if p in refs:
             head.append(
                 f"- {p}: reference point {[round(v, 6) for v in refs[p]['ref_point']]}"
-                f" ({refs[p]['rule']})"
+                f"{_normalisation(refs[p])} ({refs[p]['rule']})"
             )
     warnings = box_warnings(out, data, refs, problems)
     if warnings:

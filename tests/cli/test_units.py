@@ -38,6 +38,8 @@ def test_penalty_adds_cv_to_every_objective_where_pymoo_raises():
 
 def test_algorithm_registry_builds_every_algorithm():
     for name, spec in ALGORITHMS.items():
+        if spec.missing() is not None:  # agemoea without numba: tests/cli/test_suite.py
+            continue
         algo = spec.build(2)
         assert algo is not None, name
     ws = get_algorithm_spec("amoabc2-ws").build(3)
@@ -67,12 +69,16 @@ def test_default_waypoints_hold_every_shortest_path_corner():
 
 
 def test_reference_points():
-    point, rule = get_problem_spec("zdt3").reference_point()
-    np.testing.assert_allclose(point, [1.1, 1.1])
-    assert "1.1" in rule
-    point, _ = get_problem_spec("bnh").reference_point()
-    pf = get_problem("bnh").pareto_front()
-    np.testing.assert_allclose(point, pf.max(0) + 0.1 * (pf.max(0) - pf.min(0)))
+    point, rule = get_problem_spec("zdt1").reference_point()
+    assert point.tolist() == [1.1, 1.1] and "normalised" in rule  # the front spans [0, 1]
+    point, _ = get_problem_spec("zdt3").reference_point()
+    pf = get_problem("zdt3").pareto_front()
+    np.testing.assert_allclose(point, pf.min(0) + 1.1 * (pf.max(0) - pf.min(0)))
+    for name in ("bnh", "srn"):  # suite (normalised) and not: the same raw point
+        point, rule = get_problem_spec(name).reference_point()
+        pf = get_problem(name).pareto_front()
+        np.testing.assert_allclose(point, pf.max(0) + 0.1 * (pf.max(0) - pf.min(0)))
+    assert "normalised" not in rule
     spec = get_problem_spec("case3")
     problem = spec.build()
     point, rule = spec.reference_point()
