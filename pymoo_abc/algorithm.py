@@ -22,6 +22,11 @@ probability increasing with its crowding distance (no evaluation: the member's `
 copied), which keeps the colony spread over the whole front instead of collapsing onto a
 small region of it.
 
+With ``waggle=True`` a source remembers the direction of its last successful step (the sign of
+each moved dimension, ``waggle_sign``) and its next bees, employed or onlooker, repeat that
+sign pattern (:func:`~pymoo_abc.search.waggle_move`) instead of their drawn move; a failed
+move, a scout and a re-seeding forget it.
+
 Every evaluated candidate is offered to the external Pareto archive (:mod:`pymoo_abc.archive`),
 which is what ``opt``, ``res.X`` and ``res.F`` report. While nothing feasible has been found it
 holds the least infeasible solution, which ``res`` reports, as for every pymoo algorithm, only
@@ -68,9 +73,10 @@ from pymoo_abc.search import (
     partners,
     repair_bounds,
     segment_mask,
+    waggle_move,
 )
 from pymoo_abc.selection import TIE_POLICIES, best_sources, greedy_replace
-from pymoo_abc.validation import check_choice, check_int, check_number
+from pymoo_abc.validation import check_bool, check_choice, check_int, check_number
 from pymoo_abc.violation import NonFiniteWarning, evaluated_arrays, n_invalid
 
 _ALGORITHM_KWARGS = frozenset(inspect.signature(Algorithm.__init__).parameters) - {"self", "kwargs"}
@@ -231,6 +237,14 @@ class AMOABC(Algorithm):
     segment_guidance : float
         ``psi_max`` of the segment move (0: no pull). Default 3.0, twice ``guidance``; a weaker
         pull collapsed the ZDT fronts (:ref:`measured <defaults-segment-guidance>`).
+    waggle : bool
+        The paper's waggle-dance memory (Section 5, "keep this direction as long as the
+        fitness increased"): a source whose last move succeeded makes its next move (employed
+        bee and every onlooker on it) on the same dimensions in the same directions, each by
+        the size of the step drawn for it, ``|phi (x - x_k) + psi (a - x)|``, instead of its
+        drawn plain or segment move; a failure, a scout or a re-seeding forgets the direction.
+        ``waggle_sign`` holds the memory. Default ``False``: it lost on DTLZ4 and won nowhere
+        beyond noise (:ref:`measured <defaults-waggle>`).
     output : Output
         The ``verbose=True`` display (default :class:`~pymoo_abc.output.AMOABCOutput`).
     **kwargs
@@ -256,6 +270,7 @@ class AMOABC(Algorithm):
         n_initial: int | None = None,
         segment_rate: float = 0.5,
         segment_guidance: float = 3.0,
+        waggle: bool = False,
         output: Output = AMOABC_OUTPUT,
         **kwargs: Any,
     ) -> None:
@@ -284,6 +299,7 @@ class AMOABC(Algorithm):
         )
         self.segment_rate = check_number("segment_rate", segment_rate, 0, 1)
         self.segment_guidance = check_number("segment_guidance", segment_guidance, low=0)
+        self.waggle = check_bool("waggle", waggle)
         self.sampling = _check_sampling(sampling)
         self.initialization = Initialization(sampling)
 
@@ -299,6 +315,9 @@ class AMOABC(Algorithm):
         self._max_evals = math.inf
         self._guide_p: np.ndarray | None = None  # crowding guide weights, once per cycle
         self.n_invalid = 0  # evaluations with a NaN or infinite objective or constraint
+        # waggle: per source, the sign (-1, 0, +1) of each dimension of its last successful
+        # step; a row of zeros is no memory (None unless ``waggle``)
+        self.waggle_sign: np.ndarray | None = None
 
     # ------------------------------------------------------------------ hooks
 
@@ -345,6 +364,7 @@ class AMOABC(Algorithm):
         self.pop = infills[keep]
         self._X, self._F, self._CV = X[keep], Fs[keep], CV[keep]
         self.trials = np.zeros(len(keep), dtype=int)
+        self.waggle_sign = np.zeros((len(keep), self.problem.n_var)) if self.waggle else None
         self.phase = EMPLOYED
 
     def _infill(self) -> Population:
@@ -380,6 +400,7 @@ class AMOABC(Algorithm):
             if self.phase == SCOUT:
                 self._replace(self._parents, np.arange(len(infills)), infills, X, F, CV)
                 self.trials[self._parents] = 0
+                self._forget(self._parents)
                 self.n_abandoned = len(infills)
             else:
                 self._greedy(self._parents, infills, X, F, CV)
@@ -419,6 +440,7 @@ class AMOABC(Algorithm):
         self.pop[stale] = arch.pop[pick]
         self._X[stale], self._F[stale], self._CV[stale] = arch.X[pick], arch.F[pick], arch.CV[pick]
         self.trials[stale] = 0
+        self._forget(stale)
 
     def _set_optimum(self, **kwargs: Any) -> None:
         arch = self.pareto_archive
@@ -505,6 +527,8 @@ class AMOABC(Algorithm):
         V = neighbour_move(X, partner, phi, mask, guide, psi)
         if self.segment_rate > 0:
             V = self._segment_moves(V, X, partner, guide)
+        if self.waggle_sign is not None:
+            V = self._waggle_moves(V, parents, partner, phi, guide, psi)
         return repair_bounds(V, X, self.xl, self.xu, self.repair, rng)
 
     def _segment_moves(self, V, X, partner, guide) -> np.ndarray:
@@ -529,6 +553,39 @@ class AMOABC(Algorithm):
         V[rows] = neighbour_move(X[rows], partner[rows], phi, mask, g, psi)
         return V
 
+    def _waggle_moves(self, V, parents, partner, phi, guide, psi) -> np.ndarray:
+        """Replace the rows of ``V`` whose source remembers a direction by its waggle move.
+
+        The move (:func:`~pymoo_abc.search.waggle_move`) uses the row's own draws (partner,
+        per-dimension ``phi``, guide and ``psi``), so it needs no random number of its own:
+        while no source remembers anything the run is that of ``waggle=False``, draw for draw.
+        """
+        sign = self.waggle_sign[parents]
+        rows = np.flatnonzero(sign.any(axis=1))
+        if len(rows) == 0:
+            return V
+        X = self._X[parents[rows]]
+        phi = np.broadcast_to(phi, V.shape)[rows]
+        g = None if guide is None else guide[rows]
+        p = None if psi is None else psi[rows]
+        V = V.copy()
+        V[rows] = waggle_move(X, partner[rows], phi, sign[rows], g, p)
+        return V
+
+    def _remember(self, parents: np.ndarray, take: np.ndarray, X: np.ndarray) -> None:
+        """``waggle``: failed moves' sources forget, successful ones store their step's sign.
+
+        Call before the sources are replaced. As for the trial counter, a source that several
+        onlookers worked on keeps a memory if any of them succeeded (the last successful one's).
+        """
+        rows = np.flatnonzero(take)
+        self.waggle_sign[parents[~take]] = 0.0
+        self.waggle_sign[parents[rows]] = np.sign(X[rows] - self._X[parents[rows]])
+
+    def _forget(self, idx: np.ndarray) -> None:
+        if self.waggle_sign is not None:
+            self.waggle_sign[idx] = 0.0
+
     def _greedy(self, parents: np.ndarray, off: Population, X, F, CV) -> None:
         prefer = None
         if self.on_tie == "crowding":
@@ -542,6 +599,8 @@ class AMOABC(Algorithm):
         )
         # several onlookers may work on the same source: the last successful one wins, and
         # the trial counter is reset if any of them succeeded, raised by the failures otherwise
+        if self.waggle_sign is not None:
+            self._remember(parents, take, X)
         rows = np.flatnonzero(take)
         self._replace(parents[rows], rows, off, X, F, CV)
         np.add.at(self.trials, parents[~take], 1)

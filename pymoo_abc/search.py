@@ -24,6 +24,17 @@ A run of neighbouring variables keeps together what a problem stores together (a
 consecutive waypoints), so two very different solutions are mixed without breaking either one's
 pieces, which the per-dimension move does not do. AMOABC makes a share ``segment_rate`` of its
 moves this way.
+
+The *waggle move* (:func:`waggle_move`, AMOABC's ``waggle=True``) keeps a direction: a source
+whose last move succeeded remembers the sign ``d_ij`` in {-1, 0, +1} of each dimension of that
+step, and its next bee moves exactly the dimensions with ``d_ij != 0``, each in the remembered
+direction, by the size of the step it drew,
+
+.. math:: v_{rj} = x_{ij} + d_{ij}\\,\\big|\\phi_{rj} (x_{ij} - x_{kj})
+          + \\psi_{rj} (a_{j} - x_{ij})\\big|,
+
+so the step shrinks with the colony's spread as Eq. 6 does (the magnitude rule of the directed
+ABC of Kiran and Findik, 2015, there ``|phi| |x - x_k|``).
 """
 
 from __future__ import annotations
@@ -169,10 +180,38 @@ def neighbour_move(
     guide, psi : ndarray, optional
         Guide positions ``(n, n_var)`` and their pull coefficients.
     """
+    return X + np.where(mask, _step(X, partner, phi, guide, psi), 0.0)
+
+
+def waggle_move(
+    X: np.ndarray,
+    partner: np.ndarray,
+    phi: np.ndarray,
+    sign: np.ndarray,
+    guide: np.ndarray | None = None,
+    psi: np.ndarray | None = None,
+) -> np.ndarray:
+    """Candidates ``v = x + sign * |phi (x - x_k) + psi (a - x)|`` (no bound handling).
+
+    ``sign`` (``(n, n_var)``, values -1, 0 or +1) is the remembered direction: dimensions with
+    sign 0 do not move, the others move by the size of :func:`neighbour_move`'s step in the
+    remembered direction. The other arguments are those of :func:`neighbour_move`.
+
+    Examples
+    --------
+    >>> X, partner = np.array([[1.0, 1.0, 1.0]]), np.array([[0.0, 3.0, 2.0]])
+    >>> waggle_move(X, partner, 0.5, np.array([[-1.0, 1.0, 0.0]]))
+    array([[0.5, 2. , 1. ]])
+    """
+    return X + sign * np.abs(_step(X, partner, phi, guide, psi))
+
+
+def _step(X, partner, phi, guide, psi) -> np.ndarray:
+    """The unmasked step ``phi (x - x_k) + psi (a - x)``; the pull needs both ``guide, psi``."""
     step = phi * (X - partner)
     if guide is not None and psi is not None:
         step = step + psi * (guide - X)
-    return X + np.where(mask, step, 0.0)
+    return step
 
 
 def repair_bounds(

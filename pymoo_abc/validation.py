@@ -4,7 +4,7 @@ Every check names the argument, says what was expected and echoes what was given
 ``n_waypoints must be an integer >= 1, got 3.0``. Booleans are never numbers here, and integral
 floats (``3.0``) are not integers: an integer argument takes ``int`` or ``numpy.integer``.
 
-``problems.validation`` holds the same three checks: ``problems`` never imports ``pymoo_abc``,
+``problems.validation`` holds the same checks: ``problems`` never imports ``pymoo_abc``,
 and the core of ``pymoo_abc`` depends on numpy and pymoo only, so neither can use the other's.
 """
 
@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["check_choice", "check_int", "check_number"]
+__all__ = ["check_bool", "check_choice", "check_int", "check_number"]
 
 
 def _interval(low: float | None, high: float | None, low_open: bool, high_open: bool) -> str:
@@ -85,6 +85,21 @@ def check_number(
     if bad:
         raise ValueError(f"{name} must be {want}, got {out!r}")
     return out
+
+
+def check_bool(name: str, value: Any) -> bool:
+    """Return ``value`` as a ``bool`` (``True``/``False`` or ``numpy.bool_`` only), else raise.
+
+    Examples
+    --------
+    >>> check_bool("waggle", "yes")
+    Traceback (most recent call last):
+    ...
+    ValueError: waggle must be True or False, got 'yes'
+    """
+    if not isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name} must be True or False, got {value!r}")
+    return bool(value)
 
 
 def check_choice(name: str, value: Any, choices: Iterable[str]) -> str:
