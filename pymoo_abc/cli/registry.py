@@ -12,6 +12,7 @@ Unknown names raise :class:`~pymoo_abc.cli.errors.CliError` listing the known on
 
 from __future__ import annotations
 
+import copy
 import importlib.util
 import os
 from collections.abc import Callable
@@ -370,8 +371,15 @@ class AlgorithmSpec:
         return f"algorithm {self.name} needs {module}: pip install 'pymoo-abc[{extra}]'"
 
     def build(self, n_obj: int, sampling=None, **options):
-        """A fresh algorithm instance for a problem with ``n_obj`` objectives."""
-        return self.factory(n_obj, sampling, **options)
+        """A fresh algorithm instance for a problem with ``n_obj`` objectives.
+
+        Deep-copied, as pymoo's ``minimize`` does: several pymoo algorithms take stateful
+        operators as default arguments (SPEA2's survival keeps its normalisation), one object
+        shared by every instance of a process, so a run would inherit the last run's state. The
+        start ``sampling`` stays the object given (shared by every algorithm alike).
+        """
+        memo = {} if sampling is None else {id(sampling): sampling}
+        return copy.deepcopy(self.factory(n_obj, sampling, **options), memo)
 
 
 def _sampling_kw(sampling) -> dict:

@@ -291,3 +291,18 @@ def test_unknown_or_missing_suite_is_a_usage_error(run_cli, tmp_path):
 def test_list_names_the_suites(run_cli):
     status, out, _ = run_cli("list")
     assert status == 0 and "suites:" in out and "wfg1 wfg2" in out and "ctaea" in out
+
+
+def test_runs_in_one_process_do_not_share_operator_state():
+    """SPEA2's default survival is one object per process; each build must get its own."""
+    from pymoo.optimize import minimize
+
+    from pymoo_abc.cli.registry import get_algorithm_spec, get_problem_spec
+
+    spec = get_algorithm_spec("spea2")
+    for name in ("zdt1", "dtlz2"):  # 2 then 3 objectives: a shared survival fails here
+        problem = get_problem_spec(name).build()
+        res = minimize(
+            problem, spec.build(problem.n_obj), ("n_eval", 300), seed=1, copy_algorithm=False
+        )
+        assert res.F.shape[1] == problem.n_obj
