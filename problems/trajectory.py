@@ -238,6 +238,9 @@ def resample_polyline(path: np.ndarray, n_points: int, *, spread: str = "longest
     x = np.asarray(path, dtype=float)
     if x.ndim != 2 or x.shape[1] != 2 or len(x) < 2:
         raise ValueError(f"path must have shape (k >= 2, 2), got {x.shape}")
+    if not np.isfinite(x).all():
+        bad = int(np.flatnonzero(~np.isfinite(x).all(axis=1))[0])
+        raise ValueError(f"path holds NaN or inf (point {bad}: {x[bad].tolist()})")
     n_points = check_int("n_points", n_points, low=2)
     check_choice("spread", spread, SPREADS)
     d = np.diff(x, axis=0)

@@ -204,6 +204,9 @@ def test_resample_hand_cases_and_errors():
     np.testing.assert_allclose(resample_polyline(square, 3)[1], [3.0, 0.5])  # 3.5 along
     with pytest.raises(ValueError, match=r"path must have shape \(k >= 2, 2\)"):
         resample_polyline(np.zeros((1, 2)), 3)
+    for bad in (np.nan, np.inf):
+        with pytest.raises(ValueError, match=r"path holds NaN or inf \(point 1"):
+            resample_polyline(np.array([[0.0, 0.0], [bad, 1.0], [2.0, 2.0]]), 5)
     with pytest.raises(ValueError, match=r"^n_points must be an integer >= 2, got 3.0$"):
         resample_polyline(path, 3.0)
     with pytest.raises(ValueError, match=r"^n_points must be an integer >= 2, got 1$"):
