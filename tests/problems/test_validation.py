@@ -1,11 +1,14 @@
 """Tests for problems/validation.py: one wording for every argument check of the package."""
 
 import math
+import re
 
 import numpy as np
 import pytest
 
 from problems.validation import check_bool, check_choice, check_int, check_number, format_point
+
+INT = "n must be an integer >= 1, got"
 
 
 @pytest.mark.parametrize("value", [3, np.int64(3), np.int8(3), np.array(3)])
@@ -18,9 +21,9 @@ def test_check_int_accepts_integers(value):
     ("value", "match"),
     [
         (3.0, r"^n must be an integer >= 1, got 3.0$"),  # integral floats are not integers
-        (np.float64(3.0), r"^n must be an integer >= 1, got np.float64\(3.0\)$"),
+        (np.float64(3.0), f"^{INT} {re.escape(repr(np.float64(3.0)))}$"),  # numpy 1 and 2 reprs
         (True, r"^n must be an integer >= 1, got True$"),
-        (np.bool_(True), r"^n must be an integer >= 1, got np.True_$"),
+        (np.bool_(True), f"^{INT} {re.escape(repr(np.bool_(True)))}$"),
         ("3", r"^n must be an integer >= 1, got '3'$"),
         (None, r"^n must be an integer >= 1, got None$"),
         (0, r"^n must be an integer >= 1, got 0$"),
