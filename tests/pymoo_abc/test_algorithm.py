@@ -364,14 +364,25 @@ class _Spy(Callback):
 
 
 def test_reseeded_sources_sit_on_archive_members():
+    moved = []
+
+    class Recording(AMOABC):
+        def _reseed(self):
+            stale = np.flatnonzero(self.trials >= self.reseed_after)
+            super()._reseed()
+            moved.append((stale, self._X[stale].copy(), self.pareto_archive.X.copy()))
+
     spy = _Spy()
-    algo = AMOABC(n_sources=10, reseed_after=1, guide="crowding")
+    algo = Recording(n_sources=10, reseed_after=1, guide="crowding")
     minimize(get_problem("zdt1"), algo, ("n_gen", 15), seed=3, callback=spy)
     # with reseed_after=1 every source that just failed was moved onto an archive member
     for F_src, F_arch, trials in spy.rows[1:]:
         assert np.all(trials == 0)
         on_archive = (np.abs(F_src[:, None, :] - F_arch[None]).max(axis=2) == 0).any(axis=1)
-        assert on_archive.mean() >= 0.3  # measured 0.5-1.0 per cycle (seeds 1-4)
+        assert on_archive.mean() >= 0.5  # measured 0.5-1.0 per cycle (seeds 1-4)
+    assert sum(len(stale) for stale, _, _ in moved) > 20
+    for _, X_src, X_arch in moved:  # each moved source is exactly an archive member
+        assert all((X_arch == x).all(axis=1).any() for x in X_src)
 
 
 def test_reseeding_spreads_the_colony_on_zdt1():
