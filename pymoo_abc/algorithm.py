@@ -22,6 +22,12 @@ probability increasing with its crowding distance (no evaluation: the member's `
 copied), which keeps the colony spread over the whole front instead of collapsing onto a
 small region of it.
 
+A source that has failed ``mutate_after`` times in a row is stuck: its moves, whose steps are
+differences between sources, shrink with the colony's spread (on a local front, a plateau of the
+constraint violation, a fine-tuned plan). Its candidates are therefore also mutated by
+``mutation`` (pymoo's polynomial mutation by default), whose steps are scaled by the bounds
+instead and so do not vanish; the mutated candidate is judged like any other.
+
 With ``waggle=True`` a source remembers the direction of its last successful step (the sign of
 each moved dimension, ``waggle_sign``) and its next bees, employed or onlooker, repeat that
 sign pattern (:func:`~pymoo_abc.search.waggle_move`) instead of their drawn move; a failed
@@ -53,8 +59,11 @@ from typing import Any
 import numpy as np
 from pymoo.core.algorithm import Algorithm
 from pymoo.core.initialization import Initialization
+from pymoo.core.mutation import Mutation
 from pymoo.core.population import Population
 from pymoo.core.sampling import Sampling
+from pymoo.core.variable import get
+from pymoo.operators.mutation.pm import PM
 from pymoo.operators.sampling.rnd import FloatRandomSampling
 from pymoo.util.display.output import Output
 
@@ -89,6 +98,9 @@ INITIAL_PER_SOURCE = 4
 
 # operator defaults (stateless; the output is deep-copied by ``Algorithm.setup``)
 FLOAT_RANDOM_SAMPLING = FloatRandomSampling()
+#: polynomial mutation of every candidate of a stuck source, each variable with probability
+#: ``1 / n_var`` (pymoo's default), distribution index 20
+POLYNOMIAL_MUTATION = PM(prob=1.0, eta=20)
 AMOABC_OUTPUT = AMOABCOutput()
 
 
@@ -164,6 +176,26 @@ def _check_dim_rate(dim_rate: Any) -> float | str:
     return check_number("dim_rate", dim_rate, 0, 1)
 
 
+def _check_mutation(mutation: Any) -> Mutation | None:
+    if mutation is not None and not isinstance(mutation, Mutation):
+        raise ValueError(f"mutation must be a pymoo Mutation or None, got {mutation!r}")
+    return mutation
+
+
+def mutate_array(
+    mutation: Mutation, problem: Any, X: np.ndarray, random_state: np.random.Generator
+) -> np.ndarray:
+    """``mutation.do`` on the rows of ``X``, without building a ``Population``.
+
+    The same draws and result as pymoo's :meth:`~pymoo.core.mutation.Mutation.do` (the
+    operator's ``_do`` on every row, then each row kept mutated with probability ``prob``),
+    at a quarter of its cost on a batch of 25.
+    """
+    Xp = mutation._do(problem, X, random_state=random_state)
+    keep = random_state.random(size=len(X)) <= get(mutation.prob, size=len(X))
+    return np.where(keep[:, None], Xp, X)
+
+
 def _check_sampling(sampling: Any) -> Sampling | Population | np.ndarray:
     if not isinstance(sampling, (Sampling, Population, np.ndarray)):
         raise ValueError(
@@ -237,6 +269,14 @@ class AMOABC(Algorithm):
     segment_guidance : float
         ``psi_max`` of the segment move (0: no pull). Default 3.0, twice ``guidance``; a weaker
         pull collapsed the ZDT fronts (:ref:`measured <defaults-segment-guidance>`).
+    mutation : Mutation or None
+        Applied, after the move, to the candidates of stuck sources (``mutate_after``): a step
+        that does not shrink with the colony's spread. Default
+        :data:`POLYNOMIAL_MUTATION`, pymoo's ``PM(prob=1.0, eta=20)``; ``None``: no mutation.
+    mutate_after : int
+        Failures in a row from which a source's candidates are mutated (0: every candidate).
+        Default 5: it escapes ZDT4's local fronts and spreads DTLZ4 at no significant cost on
+        ZDT1, DTLZ2 or the paper's arenas (:ref:`measured <defaults-mutation>`).
     waggle : bool
         The paper's waggle-dance memory (Section 5, "keep this direction as long as the
         fitness increased"): a source whose last move succeeded makes its next move (employed
@@ -270,6 +310,8 @@ class AMOABC(Algorithm):
         n_initial: int | None = None,
         segment_rate: float = 0.5,
         segment_guidance: float = 3.0,
+        mutation: Mutation | None = POLYNOMIAL_MUTATION,
+        mutate_after: int = 5,
         waggle: bool = False,
         output: Output = AMOABC_OUTPUT,
         **kwargs: Any,
@@ -299,6 +341,8 @@ class AMOABC(Algorithm):
         )
         self.segment_rate = check_number("segment_rate", segment_rate, 0, 1)
         self.segment_guidance = check_number("segment_guidance", segment_guidance, low=0)
+        self.mutation = _check_mutation(mutation)
+        self.mutate_after = check_int("mutate_after", mutate_after, low=0)
         self.waggle = check_bool("waggle", waggle)
         self.sampling = _check_sampling(sampling)
         self.initialization = Initialization(sampling)
@@ -529,7 +573,22 @@ class AMOABC(Algorithm):
             V = self._segment_moves(V, X, partner, guide)
         if self.waggle_sign is not None:
             V = self._waggle_moves(V, parents, partner, phi, guide, psi)
-        return repair_bounds(V, X, self.xl, self.xu, self.repair, rng)
+        V = repair_bounds(V, X, self.xl, self.xu, self.repair, rng)
+        if self.mutation is not None:
+            V = self._mutate(V, parents)
+        return V
+
+    def _mutate(self, V: np.ndarray, parents: np.ndarray) -> np.ndarray:
+        """Mutate the rows of ``V`` whose source has failed ``mutate_after`` times in a row.
+
+        Draws no random number while no source is stuck.
+        """
+        rows = np.flatnonzero(self.trials[parents] >= self.mutate_after)
+        if len(rows) == 0:
+            return V
+        V = V.copy()
+        V[rows] = mutate_array(self.mutation, self.problem, V[rows], self.random_state)
+        return V
 
     def _segment_moves(self, V, X, partner, guide) -> np.ndarray:
         """Turn a ``segment_rate`` share of the rows of ``V`` into segment moves.

@@ -1,0 +1,81 @@
+"""AMOABC's ``mutation`` / ``mutate_after`` variants side by side (docs/defaults.rst).
+
+A maintenance script: from the repository root, run
+
+    python docs/scripts/mutation_bench.py --seeds 11 --problems zdt1 zdt3 zdt4 dtlz2 dtlz4 tnk
+
+(``--n-eval`` defaults to 10,000; ``--variants`` picks among :data:`VARIANTS`). Every run is
+judged as ``pymoo-abc bench`` judges it: the normalised HV on suite problems, the raw HV against
+the bench's reference point on arenas, which start from their prioritized plan. It prints one
+line per problem: the median HV of each variant and the two-sided Wilcoxon rank-sum test
+against ``none`` (``+``/``-`` significantly higher/lower at 5 %, ``=`` not).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+from concurrent.futures import ProcessPoolExecutor
+
+from pymoo.operators.mutation.pm import PM
+
+#: name -> AMOABC keyword arguments
+VARIANTS = {
+    "none": {"mutation": None},
+    "default": {},
+    "after3": {"mutate_after": 3},
+    "after7": {"mutate_after": 7},
+    "after10": {"mutate_after": 10},
+    "always": {"mutate_after": 0},
+    "always-p0.5": {"mutate_after": 0, "mutation": PM(prob=0.5, eta=20)},
+    "after3-p0.5": {"mutate_after": 3, "mutation": PM(prob=0.5, eta=20)},
+}
+
+
+def run(job: tuple[str, str, int, int]) -> float:
+    """The HV of one run ``(problem, variant, seed, n_eval)``."""
+    from pymoo_abc.cli.reference import front_bounds
+    from pymoo_abc.cli.registry import get_problem_spec
+    from pymoo_abc.cli.run import Task, run_task
+
+    problem, variant, seed, n_eval = job
+    spec = get_problem_spec(problem)
+    bounds = front_bounds(spec)
+    scale = 1.0 if bounds is None else float((bounds[1] - bounds[0]).prod())
+    ref = [float(v) for v in spec.reference_point()[0]]
+    task = Task(
+        problem, "amoabc", seed, n_eval, ref, checkpoints=0, options=VARIANTS[variant],
+        hv_scale=scale,
+    )
+    return run_task(task).hv
+
+
+def main() -> None:
+    from scipy.stats import ranksums
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--problems", nargs="+", default=["zdt1", "zdt3", "zdt4", "dtlz2"])
+    parser.add_argument("--variants", nargs="+", choices=VARIANTS, default=["none", "default"])
+    parser.add_argument("--seeds", type=int, default=11)
+    parser.add_argument("--n-eval", type=int, default=10000)
+    parser.add_argument("--workers", type=int, default=2)
+    args = parser.parse_args()
+    variants = list(dict.fromkeys(["none", *args.variants]))
+    seeds = range(1, args.seeds + 1)
+    jobs = [(p, v, s, args.n_eval) for p in args.problems for v in variants for s in seeds]
+    with ProcessPoolExecutor(args.workers) as pool:
+        hv = dict(zip(jobs, pool.map(run, jobs), strict=True))
+    print("problem".ljust(18) + "".join(v.rjust(22) for v in variants))
+    for p in args.problems:
+        base = [hv[p, "none", s, args.n_eval] for s in seeds]
+        line = f"{p:18s}{statistics.median(base):22.4f}"
+        for v in variants[1:]:
+            vals = [hv[p, v, s, args.n_eval] for s in seeds]
+            med, pval = statistics.median(vals), ranksums(vals, base).pvalue
+            sign = "=" if not pval < 0.05 else ("+" if med > statistics.median(base) else "-")
+            line += f"{med:14.4f} ({sign}{pval:.2f})"
+        print(line)
+
+
+if __name__ == "__main__":
+    main()

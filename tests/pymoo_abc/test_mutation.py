@@ -1,0 +1,131 @@
+"""The mutation of stuck sources' candidates (``mutation``, ``mutate_after``)."""
+
+import numpy as np
+import pytest
+from pymoo.core.mutation import Mutation
+from pymoo.core.population import Population
+from pymoo.indicators.hv import HV
+from pymoo.operators.mutation.pm import PM
+from pymoo.optimize import minimize
+from pymoo.problems import get_problem
+
+from pymoo_abc import AMOABC
+from pymoo_abc.algorithm import POLYNOMIAL_MUTATION, mutate_array
+
+
+def final_F(problem="zdt1", n_eval=3000, seed=1, **kw):
+    problem = get_problem(problem) if isinstance(problem, str) else problem
+    return minimize(problem, AMOABC(**kw), ("n_eval", n_eval), seed=seed).F
+
+
+class Identity(Mutation):
+    """Records what it is given and changes nothing."""
+
+    def __init__(self):
+        super().__init__(prob=1.0)
+        self.calls = []
+
+    def _do(self, problem, X, *args, random_state=None, **kwargs):
+        self.calls.append(X.copy())
+        return X
+
+
+# ---------------------------------------------------------------- options
+
+
+def test_default_is_pymoos_polynomial_mutation_after_five_failures():
+    algo = AMOABC()
+    assert algo.mutation is POLYNOMIAL_MUTATION and isinstance(algo.mutation, PM)
+    assert algo.mutate_after == 5
+
+
+@pytest.mark.parametrize("value", ["pm", PM, 0.5])
+def test_mutation_must_be_a_pymoo_mutation(value):
+    with pytest.raises(ValueError, match="mutation must be a pymoo Mutation or None, got"):
+        AMOABC(mutation=value)
+
+
+@pytest.mark.parametrize("value", [-1, 2.0, "5", None])
+def test_mutate_after_must_be_a_non_negative_integer(value):
+    with pytest.raises(ValueError, match="mutate_after must be an integer >= 0"):
+        AMOABC(mutate_after=value)
+
+
+# ---------------------------------------------------------------- which candidates
+
+
+def asks(problem, mutation, n_eval=2000, seed=1, **kw):
+    """Run by ask/tell; yield (phase, the parents' trial counters, asked X) after each ask."""
+    algo = AMOABC(mutation=mutation, **kw)
+    algo.setup(problem, termination=("n_eval", n_eval), seed=seed)
+    first = True
+    while algo.has_next():
+        pop = algo.ask()
+        if not first:
+            yield algo.phase, algo.trials[algo._parents].copy(), pop.get("X").copy()
+        first = False
+        algo.evaluator.eval(problem, pop)
+        algo.tell(infills=pop)
+
+
+@pytest.mark.parametrize("name, after", [("zdt1", 5), ("tnk", 2), ("zdt1", 0)])
+def test_only_the_candidates_of_stuck_sources_are_mutated(name, after):
+    spy = Identity()
+    mutated = 0
+    for phase, trials, X in asks(get_problem(name), spy, mutate_after=after):
+        stuck = trials >= after if phase != "scout" else np.zeros(len(trials), dtype=bool)
+        if not stuck.any():
+            continue
+        given = spy.calls.pop(0)
+        assert np.array_equal(given, X[stuck])  # exactly the stuck rows, in order
+        mutated += stuck.sum()
+    assert not spy.calls and mutated > 50
+    if after == 0:  # every employed and onlooker candidate
+        assert mutated == sum(len(t) for p, t, _ in asks(get_problem(name), Identity(),
+                                                          mutate_after=0) if p != "scout")
+
+
+def test_mutated_candidates_stay_inside_the_bounds():
+    problem = get_problem("zdt4")
+    for _phase, _trials, X in asks(problem, PM(prob=1.0, eta=1), mutate_after=0):
+        assert np.all(X >= problem.xl) and np.all(X <= problem.xu)
+
+
+def test_no_stuck_source_draws_nothing_extra():
+    # fails if the mutation path consumed a random number while no source was stuck
+    off = final_F(mutation=None)
+    assert np.array_equal(final_F(mutate_after=10**9), off)
+    assert np.array_equal(final_F("tnk", mutate_after=10**9), final_F("tnk", mutation=None))
+    assert not np.array_equal(final_F(), off)
+
+
+def test_reproducible_from_the_seed():
+    a = final_F("zdt4", seed=4)
+    assert np.array_equal(a, final_F("zdt4", seed=4))
+    assert not np.array_equal(a, final_F("zdt4", seed=5))
+
+
+# ---------------------------------------------------------------- quality floors
+
+
+def test_quality_floor_on_zdt4():
+    # median over seeds 1-9 measured 0.10 (0.00 without mutation); seeds 1-11: 0.00-0.48
+    ref = np.full(2, 1.1)
+    hv = [HV(ref_point=ref)(final_F("zdt4", n_eval=10000, seed=s)) for s in range(1, 10)]
+    assert np.median(hv) > 0.03
+
+
+def test_quality_floor_on_dtlz4():
+    # measured 0.743-0.748 over seeds 1-11 (0.65-0.74 without mutation)
+    F = final_F(get_problem("dtlz4", n_obj=3), n_eval=10000, seed=1)
+    assert HV(ref_point=np.full(3, 1.1))(F) > 0.70
+
+
+@pytest.mark.parametrize("make", [lambda: PM(prob=1.0, eta=20), lambda: PM(prob=0.5, eta=5),
+                                  lambda: PM(prob=0.7, eta=3, prob_var=0.3)])
+def test_mutate_array_is_pymoos_do_without_a_population(make):
+    problem = get_problem("zdt1")
+    X = np.random.default_rng(0).random((40, problem.n_var))
+    fast = mutate_array(make(), problem, X.copy(), np.random.default_rng(7))
+    slow = make().do(problem, Population.new(X=X.copy()), random_state=np.random.default_rng(7))
+    assert np.array_equal(fast, slow.get("X")) and not np.array_equal(fast, X)
