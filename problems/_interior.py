@@ -50,6 +50,7 @@ def interior_length(p: np.ndarray, q: np.ndarray, edges: np.ndarray | PreparedEd
     # chunks of segments keep every temporary small (cache-resident, no fresh mmap pages)
     n_groups = max(len(pe.bbox), 1)
     step = SEGMENTS if SEGMENTS * n_groups > DENSE_PAIRS else max(1, BLOCK * 4 // n_groups)
+    step = min(step, 1 << 16)  # chunk-local segment numbers fit in uint16 (see _pairs_length)
     for s0 in range(0, n_seg, step):
         out[s0 : s0 + step] = _chunk_length(p[s0 : s0 + step], q[s0 : s0 + step], pe, eps)
     return out
@@ -79,14 +80,13 @@ def _box_pairs(seg: _Segments, box: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     """(segment, group) pairs whose bounding boxes overlap (closed boxes), ordered by segment."""
     live = seg.live
     if len(seg.lo_x) * len(box) <= DENSE_PAIRS:  # few: one dense comparison
-        hit = (
-            (seg.lo_x[:, None] <= box[None, :, 2])
-            & (seg.hi_x[:, None] >= box[None, :, 0])
-            & (seg.lo_y[:, None] <= box[None, :, 3])
-            & (seg.hi_y[:, None] >= box[None, :, 1])
-            & live[:, None]
-        )
-        return np.divmod(np.flatnonzero(hit), len(box))
+        side = np.ascontiguousarray(box.T)[:, :, None]
+        hit = seg.lo_x <= side[2]
+        hit &= seg.hi_x >= side[0]
+        hit &= seg.lo_y <= side[3]
+        hit &= seg.hi_y >= side[1]
+        hit &= live
+        return np.divmod(np.flatnonzero(hit.T), len(box))
     # many rings (a warehouse of shelves): per axis, the rings sorted by their low side; a
     # segment's candidates on that axis are one contiguous run of that order (low side within
     # [segment low - widest ring, segment high]); each segment takes the axis with the shorter
@@ -191,23 +191,33 @@ def _pairs_length(
     found: list[tuple] = []  # per block: segments, parameters, left / right flags (or None)
     overlap = np.zeros(n_seg)
     ends = _edge_ends(pe)
+    # flat index j of a block is an edge (j, j + 1) unless j ends a row
+    edge = np.ones((min(per, len(sp)), width), bool)
+    edge[:, -1] = False
+    edge = edge.ravel()
     for k0 in range(0, len(sp), per):
-        block = _block_crossings(sp[k0 : k0 + per], rp[k0 : k0 + per], seg, pe, ends, overlap)
+        block = _block_crossings(sp[k0 : k0 + per], rp[k0 : k0 + per], seg, pe, ends, overlap, edge)
         if block is not None:
             found.append(block)
     if not found:
         return np.zeros(n_seg)
     s = np.concatenate([b[0] for b in found])
     c = np.clip(np.concatenate([b[1] for b in found]), 0.0, 1.0)
-    order = np.argsort(s + 1j * c)  # lexicographic: by segment, then parameter
+    # by segment, then parameter: by parameter, then a stable radix sort of the segment numbers
+    # (chunk-local, < 2 ** 16); the order of equal parameters changes no sum
+    order = np.argsort(c)
+    order = order.take(np.argsort(s.take(order).astype(np.uint16), kind="stable"))
     s = s.take(order)
     c = c.take(order)
+    # closed rings cross each shifted line an even number of times: every segment's run of
+    # crossings then starts at an even position
+    even = bool(pe.cullable.all())
     if all(b[2] is None for b in found):  # no on-line vertex: both shifted lines agree
-        return _alternating_sum(s, c, None, n_seg)
+        return _alternating_sum(s, c, None, n_seg, even)
     total = -overlap
     for k in (2, 3):  # the line shifted to the left, then to the right
         f = np.concatenate([np.ones(len(b[1]), bool) if b[k] is None else b[k] for b in found])
-        total += _alternating_sum(s, c, f.take(order), n_seg)
+        total += _alternating_sum(s, c, f.take(order), n_seg, even)
     return np.maximum(total, 0.0) * 0.5
 
 
@@ -223,11 +233,13 @@ def _edge_ends(pe: PreparedEdges) -> np.ndarray:
     return ends
 
 
-def _block_crossings(s, r, seg: _Segments, pe: PreparedEdges, ends: np.ndarray, overlap):
+def _block_crossings(s, r, seg: _Segments, pe: PreparedEdges, ends: np.ndarray, overlap, edge):
     """Crossings of one block of (segment, row) pairs: ``(segments, t, left, right)`` or None.
 
     ``left`` / ``right`` flag which crossings each shifted line sees (None: all, no vertex on
     a line in this block). The length shared with collinear edges is added to ``overlap``.
+    The block's vertices are compared flat, neighbour to neighbour; ``edge`` masks the pairs
+    that straddle two rows.
     """
     width = pe.vx.shape[1]
     rows = seg.table.take(s, axis=0)
@@ -243,46 +255,61 @@ def _block_crossings(s, r, seg: _Segments, pe: PreparedEdges, ends: np.ndarray, 
     np.abs(c, out=w)
     on = w <= tol  # within tol of the line
     chunk_on = bool(on.any())
+    al, onf = above_l.ravel(), on.ravel()
+    edge = edge[: len(al) - 1]
     if chunk_on:
-        above_r = above_l | on  # ... or as above
-        x_l = above_l[:, 1:] != above_l[:, :-1]
-        x_r = above_r[:, 1:] != above_r[:, :-1]
-        f = np.flatnonzero(x_l | x_r)
-        col = np.flatnonzero(on[:, 1:] & on[:, :-1])  # edges lying on the line
+        ar = al | onf  # ... or as above
+        x_l = al[1:] != al[:-1]
+        x_r = ar[1:] != ar[:-1]
+        x = x_l | x_r
+        x &= edge
+        f = np.flatnonzero(x)
+        x = onf[1:] & onf[:-1]  # edges lying on the line
+        x &= edge
+        col = np.flatnonzero(x)
         if len(col):
-            ic = col // (width - 1)
-            gv = r.take(ic) * width + (col - ic * (width - 1))  # vertex index in pe.vx
+            ic = col // width
+            gv = r.take(ic) * width + (col - ic * width)  # vertex index in pe.vx
             ta, tb = _params(rows.take(ic, axis=0), ends.take(gv, axis=0))
             ov = np.clip(np.maximum(ta, tb), 0, 1) - np.clip(np.minimum(ta, tb), 0, 1)
             overlap += np.bincount(s.take(ic), weights=ov, minlength=len(overlap))
     else:
-        f = np.flatnonzero(above_l[:, 1:] != above_l[:, :-1])
+        x = al[1:] != al[:-1]
+        x &= edge
+        f = np.flatnonzero(x)
     if len(f) == 0:
         return None
-    i = f // (width - 1)
-    va = f + i  # flat index of the edge's first vertex in the (pairs, width) block
-    gv = r.take(i) * width + (f - i * (width - 1))  # ... and in pe.vx
+    i = f // width  # f: flat index of the edge's first vertex in the (pairs, width) block
+    gv = r.take(i) * width + (f - i * width)  # ... and in pe.vx
     cf = c.ravel()
-    ca = cf.take(va)
-    cb = cf.take(va + 1)
+    ca = cf.take(f)
+    cb = cf.take(f + 1)
     ta, tb = _params(rows.take(i, axis=0), ends.take(gv, axis=0))
     with np.errstate(divide="ignore", invalid="ignore"):
         t = (ca * tb - cb * ta) / (ca - cb)
     if not chunk_on:
         return s.take(i), t, None, None
-    onf = on.ravel()  # snap on-line vertices: use their own parameter
-    t = np.where(onf.take(va), ta, np.where(onf.take(va + 1), tb, t))
-    return s.take(i), t, x_l.ravel().take(f), x_r.ravel().take(f)
+    # snap on-line vertices: use their own parameter
+    t = np.where(onf.take(f), ta, np.where(onf.take(f + 1), tb, t))
+    return s.take(i), t, x_l.take(f), x_r.take(f)
 
 
 def _alternating_sum(
-    s: np.ndarray, c: np.ndarray, flag: np.ndarray | None, n_seg: int
+    s: np.ndarray, c: np.ndarray, flag: np.ndarray | None, n_seg: int, even: bool = False
 ) -> np.ndarray:
-    """``-c1 + c2 - c3 + c4 ...`` per segment over sorted entries (those with ``flag``)."""
+    """``-c1 + c2 - c3 + c4 ...`` per segment over sorted entries (those with ``flag``).
+
+    ``even``: every segment has an even number of entries, so the rank parity is the position's.
+    """
     if flag is not None:
         s = s[flag]
         c = c[flag]
-    count = np.bincount(s, minlength=n_seg)
-    first = np.cumsum(count) - count
-    odd = (np.arange(len(s)) - first.take(s)) & 1
-    return np.maximum(np.bincount(s, weights=np.where(odd, c, -c), minlength=n_seg), 0.0)
+    if even:
+        w = c.copy()
+        np.negative(w[0::2], out=w[0::2])
+    else:
+        count = np.bincount(s, minlength=n_seg)
+        first = np.cumsum(count) - count
+        odd = (np.arange(len(s)) - first.take(s)) & 1
+        w = np.where(odd, c, -c)
+    return np.maximum(np.bincount(s, weights=w, minlength=n_seg), 0.0)

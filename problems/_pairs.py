@@ -31,8 +31,9 @@ import numpy as np
 from .trajectory import positions_at
 
 _ONE = np.uint64(1)
-#: Element budget per block of pair rows times merged breakpoints in :func:`pair_closest`.
-_DBLOCK = 1 << 15
+#: Element budget per block of pair rows times merged breakpoints in :func:`pair_closest`
+#: (temporaries of at most 64 kB: larger ones cost fresh pages from the allocator each time).
+_DBLOCK = 1 << 13
 #: Boxes per block of individuals in :func:`candidate_pairs` (bounds its memory).
 _BOX_BLOCK = 1 << 16
 #: Up to this many robot pairs per individual every pair is computed exactly (no broad phase).
@@ -42,32 +43,30 @@ MAX_WINDOWS = 16
 
 
 class Legs:
-    """Flat per-leg tables of trajectories, as complex numbers ``x + iy``.
+    """Flat per-leg tables of trajectories (contiguous real arrays, one entry per leg).
 
     Leg ``M - 1`` of each trajectory is the wait at its last point (velocity 0), so the leg a
     robot is on at a time is "its breakpoints passed - 1". On leg ``l`` the position at time
-    ``t`` is ``origin[l] + t * vel[l]``. ``key_a`` / ``key_b`` are the breakpoint times as sort
-    keys for a pair's first / second robot (IEEE bits shifted left by one, the free low bit
-    telling the two apart; valid because times are ``>= 0``).
+    ``t`` is ``(ox[l] + t * vx[l], oy[l] + t * vy[l])``. ``key_a`` / ``key_b`` are the
+    breakpoint times as sort keys for a pair's first / second robot (IEEE bits shifted left by
+    one, the free low bit telling the two apart; valid because times are ``>= 0``).
     """
 
     def __init__(self, times: np.ndarray, points: np.ndarray) -> None:
         b, m = times.shape
         times = times + 0.0  # no -0.0: the bit patterns of the keys must sort like the values
-        seg = np.diff(points, axis=1)
         dt = np.diff(times, axis=1)
-        step = np.where(dt > 0, dt, 1.0)  # velocity 0 on legs of zero duration
-        vel = np.zeros((b, m), dtype=complex)
-        # seg / dt, not seg * (1 / dt): a wait of subnormal duration has 1 / dt = inf
-        vel.real[:, :-1] = np.where(dt > 0, seg[..., 0] / step, 0.0)
-        vel.imag[:, :-1] = np.where(dt > 0, seg[..., 1] / step, 0.0)
-        origin = np.empty((b, m), dtype=complex)
-        origin.real = points[..., 0]
-        origin.imag = points[..., 1]
-        origin -= times * vel
+        moving = dt > 0
+        step = np.where(moving, dt, 1.0)  # velocity 0 on legs of zero duration
+        table = np.zeros((4, b, m))  # vx, vy, ox, oy
+        for k in (0, 1):
+            vel = table[k, :, :-1]
+            # seg / dt, not seg * (1 / dt): a wait of subnormal duration has 1 / dt = inf
+            np.divide(np.diff(points[..., k], axis=1), step, out=vel)
+            vel[~moving] = 0.0
+            np.subtract(points[..., k], times * table[k], out=table[k + 2])
         self.m = m
-        self.vel = vel.ravel()
-        self.origin = origin.ravel()
+        self.vx, self.vy, self.ox, self.oy = table.reshape(4, b * m)
         self.key_a = times.view(np.uint64) << _ONE
         self.key_b = self.key_a | _ONE
 
@@ -94,48 +93,63 @@ def pair_closest(
     return np.sqrt(d), t
 
 
-def _block_closest(
-    legs: Legs, ra: np.ndarray, rb: np.ndarray, with_time: bool
-) -> tuple[np.ndarray, np.ndarray | None]:
+def _merged(legs: Legs, ra: np.ndarray, rb: np.ndarray):
+    """Merged breakpoint times ``tau`` and both robots' legs ``la``, ``lb`` at each, all
+    ``(2M, len(ra))`` (column per pair: the reductions over the merged axis stay fast)."""
     m = legs.m
-    width = 2 * m
-    key = np.empty((len(ra), width), dtype=np.uint64)
+    key = np.empty((len(ra), 2 * m), dtype=np.uint64)
     legs.key_a.take(ra, axis=0, out=key[:, :m], mode="clip")
     legs.key_b.take(rb, axis=0, out=key[:, m:], mode="clip")
     key.sort(axis=1, kind="stable")  # two sorted runs: a linear merge
-    from_a = (key & _ONE) == 0
+    key = np.ascontiguousarray(key.T)
+    lb = (key & _ONE).view(np.int64)
+    np.cumsum(lb, axis=0, out=lb)  # b's breakpoints passed
     key >>= _ONE
-    tau = key.view(np.float64)
-    passed_a = np.cumsum(from_a, axis=1)
-    passed_b = np.arange(1, width + 1) - passed_a
-    # leg of each robot at each merged breakpoint (every trajectory starts at t = 0, so both
-    # robots have passed a breakpoint from the first merged one on)
-    la = np.maximum(passed_a - 1, 0) + (ra * m)[:, None]
-    lb = np.maximum(passed_b - 1, 0) + (rb * m)[:, None]
-    e = legs.vel.take(la)
-    e -= legs.vel.take(lb)
-    e *= tau
-    e += legs.origin.take(la)
-    e -= legs.origin.take(lb)
-    e0 = e[:, :-1]
-    u = e[:, 1:] - e0
-    x0, y0, ux, uy = e0.real, e0.imag, u.real, u.imag
-    uu = ux * ux + uy * uy
+    # leg of each robot at each merged breakpoint (every trajectory starts at t = 0, so a has
+    # passed one from the first merged breakpoint on, b from the second)
+    la = (ra * m) + np.arange(2 * m)[:, None]
+    la -= lb
+    np.maximum(lb, 1, out=lb)
+    lb += rb * m - 1
+    return key.view(np.float64), la, lb
+
+
+def _block_closest(
+    legs: Legs, ra: np.ndarray, rb: np.ndarray, with_time: bool
+) -> tuple[np.ndarray, np.ndarray | None]:
+    tau, la, lb = _merged(legs, ra, rb)
+    e = []  # difference a - b of the positions at the merged breakpoints, x then y
+    for vel, origin in ((legs.vx, legs.ox), (legs.vy, legs.oy)):
+        ek = vel.take(la)
+        ek -= vel.take(lb)
+        ek *= tau
+        ek += origin.take(la)
+        ek -= origin.take(lb)
+        e.append(ek)
+    (ex, ey), x0, y0 = e, e[0][:-1], e[1][:-1]
+    ux = ex[1:] - x0
+    uy = ey[1:] - y0
+    uu = ux * ux
+    uu += uy * uy
     s = x0 * ux
     s += y0 * uy
     np.negative(s, out=s)
-    s /= np.maximum(uu, 1e-300)  # uu == 0 only with s == 0
+    np.maximum(uu, 1e-300, out=uu)  # uu == 0 only with s == 0
+    s /= uu
     np.clip(s, 0.0, 1.0, out=s)
-    u *= s
-    u += e0
-    d = u.real * u.real
-    d += u.imag * u.imag
+    ux *= s
+    ux += x0
+    uy *= s
+    uy += y0
+    ux *= ux
+    uy *= uy
+    d = np.add(ux, uy, out=ux)
     if not with_time:
-        return d.min(axis=1), None
-    j = d.argmin(axis=1)
-    rows = np.arange(len(ra))
-    t0, t1 = tau[rows, j], tau[rows, j + 1]
-    return d[rows, j], t0 + s[rows, j] * (t1 - t0)
+        return d.min(axis=0), None
+    j = d.argmin(axis=0)
+    cols = np.arange(len(ra))
+    t0, t1 = tau[j, cols], tau[j + 1, cols]
+    return d[j, cols], t0 + s[j, cols] * (t1 - t0)
 
 
 @functools.lru_cache(maxsize=16)
