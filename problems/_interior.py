@@ -25,32 +25,35 @@ SEGMENTS = 8192
 DENSE_PAIRS = 1 << 18
 
 
-def _as_segments(p: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _as_segments(p: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+    """Checked end points and their largest absolute coordinate (0 without segments)."""
     p = np.asarray(p, dtype=float)
     q = np.asarray(q, dtype=float)
     if p.ndim != 2 or p.shape[1] != 2:
         raise ValueError(f"p must have shape (n_segments, 2), got {p.shape}")
     if q.shape != p.shape:
         raise ValueError(f"q must have the shape of p {p.shape}, got {q.shape}")
-    if not (np.isfinite(p).all() and np.isfinite(q).all()):
+    scale = max(float(np.abs(p).max()), float(np.abs(q).max())) if len(p) else 0.0
+    if not np.isfinite(scale):  # the maximum propagates NaN and inf
         raise ValueError("segment end points contain NaN or inf")
-    return p, q
+    return p, q, scale
 
 
 def interior_length(p: np.ndarray, q: np.ndarray, edges: np.ndarray | PreparedEdges) -> np.ndarray:
     """Length of each segment inside the open interior (see :func:`problems.geometry`)."""
-    p, q = _as_segments(p, q)
+    p, q, scale = _as_segments(p, q)
     pe = edges if isinstance(edges, PreparedEdges) else prepare_edges(edges)
     n_seg = len(p)
     out = np.zeros(n_seg)
     if n_seg == 0 or pe.n_edges == 0:
         return out
-    scale = max(pe.scale, float(np.abs(p).max()), float(np.abs(q).max()))
-    eps = RTOL * scale
+    eps = RTOL * max(pe.scale, scale)
     # chunks of segments keep every temporary small (cache-resident, no fresh mmap pages)
     n_groups = max(len(pe.bbox), 1)
     step = SEGMENTS if SEGMENTS * n_groups > DENSE_PAIRS else max(1, BLOCK * 4 // n_groups)
     step = min(step, 1 << 16)  # chunk-local segment numbers fit in uint16 (see _pairs_length)
+    if n_seg <= step:
+        return _chunk_length(p, q, pe, eps)
     for s0 in range(0, n_seg, step):
         out[s0 : s0 + step] = _chunk_length(p[s0 : s0 + step], q[s0 : s0 + step], pe, eps)
     return out
@@ -77,7 +80,7 @@ def _chunk_length(p: np.ndarray, q: np.ndarray, pe: PreparedEdges, eps: float) -
 
 
 def _box_pairs(seg: _Segments, box: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(segment, group) pairs whose bounding boxes overlap (closed boxes), ordered by segment."""
+    """(segment, group) pairs whose bounding boxes overlap (closed boxes), in any order."""
     live = seg.live
     if len(seg.lo_x) * len(box) <= DENSE_PAIRS:  # few: one dense comparison
         side = np.ascontiguousarray(box.T)[:, :, None]
@@ -86,7 +89,8 @@ def _box_pairs(seg: _Segments, box: np.ndarray) -> tuple[np.ndarray, np.ndarray]
         hit &= seg.lo_y <= side[3]
         hit &= seg.hi_y >= side[1]
         hit &= live
-        return np.divmod(np.flatnonzero(hit.T), len(box))
+        gg, sg = np.divmod(np.flatnonzero(hit), len(seg.lo_x))  # ordered by group
+        return sg, gg
     # many rings (a warehouse of shelves): per axis, the rings sorted by their low side; a
     # segment's candidates on that axis are one contiguous run of that order (low side within
     # [segment low - widest ring, segment high]); each segment takes the axis with the shorter
@@ -202,7 +206,8 @@ def _pairs_length(
     if not found:
         return np.zeros(n_seg)
     s = np.concatenate([b[0] for b in found])
-    c = np.clip(np.concatenate([b[1] for b in found]), 0.0, 1.0)
+    c = np.concatenate([b[1] for b in found])
+    np.minimum(np.maximum(c, 0.0, out=c), 1.0, out=c)  # clip to the segment
     # by segment, then parameter: by parameter, then a stable radix sort of the segment numbers
     # (chunk-local, < 2 ** 16); the order of equal parameters changes no sum
     order = np.argsort(c)

@@ -136,7 +136,7 @@ def _block_closest(
     np.negative(s, out=s)
     np.maximum(uu, 1e-300, out=uu)  # uu == 0 only with s == 0
     s /= uu
-    np.clip(s, 0.0, 1.0, out=s)
+    np.minimum(np.maximum(s, 0.0, out=s), 1.0, out=s)  # clip, without np.clip's overhead
     ux *= s
     ux += x0
     uy *= s

@@ -128,7 +128,8 @@ def _flat(paths: np.ndarray, times: np.ndarray | None) -> tuple[np.ndarray, np.n
             raise ValueError(f"times must have shape {x.shape[:3]} (paths without the last axis)")
         if not np.isfinite(t).all():
             raise ValueError("times contain NaN or inf")
-        if t.shape[2] and (np.any(t[..., 0] != 0) or np.any(np.diff(t, axis=2) < 0)):
+        t2 = t.reshape(-1, t.shape[2])
+        if t.shape[2] and (t2[:, 0].any() or (t2[:, 1:] < t2[:, :-1]).any()):
             raise ValueError("times must start at 0 and be non-decreasing along each trajectory")
         if x.shape[2] == 1:
             x, t = np.concatenate([x, x], axis=2), np.concatenate([t, t], axis=2)
@@ -262,6 +263,8 @@ def separation_shortfall(
     pairs = _close(paths, min_separation, times, with_time=False)
     out = np.zeros(n * n_rob)
     gap = float(min_separation) - pairs.distance
-    np.add.at(out, pairs.individual * n_rob + pairs.a, gap)
-    np.add.at(out, pairs.individual * n_rob + pairs.b, gap)
+    base = pairs.individual * n_rob
+    # one pass in the order of two np.add.at calls (a's, then b's): the same sums
+    idx = np.concatenate([base + pairs.a, base + pairs.b])
+    out += np.bincount(idx, weights=np.concatenate([gap, gap]), minlength=n * n_rob)
     return out.reshape(n, n_rob)
