@@ -33,9 +33,19 @@ def _default(param: inspect.Parameter) -> str:
     if param.default is inspect.Parameter.empty:
         return "(required)"
     value = param.default
-    if isinstance(value, (str, int, float, bool, type(None), tuple)):
+    if isinstance(value, tuple) and not all(isinstance(v, _PLAIN) for v in value):
+        return "``(" + ", ".join(_call(v) for v in value) + ")``"
+    if isinstance(value, (*_PLAIN, tuple)):
         return f"``{value!r}``"
-    return f"``{type(value).__name__}()``"
+    return f"``{_call(value)}``"
+
+
+_PLAIN = (str, int, float, bool, type(None))
+
+
+def _call(value: Any) -> str:
+    """``Name()`` for an operator object, its repr for a plain value."""
+    return repr(value) if isinstance(value, _PLAIN) else f"{type(value).__name__}()"
 
 
 class ParameterTable(SphinxDirective):

@@ -25,8 +25,9 @@ small region of it.
 A source that has failed ``mutate_after`` times in a row is stuck: its moves, whose steps are
 differences between sources, shrink with the colony's spread (on a local front, a plateau of the
 constraint violation, a fine-tuned plan). Its candidates are therefore also mutated by
-``mutation`` (pymoo's polynomial mutation by default), whose steps are scaled by the bounds
-instead and so do not vanish; the mutated candidate is judged like any other.
+``mutation`` (:mod:`pymoo_abc.mutation`: pymoo's polynomial mutation, fine or coarse, by
+default), whose steps are scaled by the bounds instead and so do not vanish; the mutated
+candidate is judged like any other.
 
 With ``waggle=True`` a source remembers the direction of its last successful step (the sign of
 each moved dimension, ``waggle_sign``) and its next bees, employed or onlooker, repeat that
@@ -62,8 +63,6 @@ from pymoo.core.initialization import Initialization
 from pymoo.core.mutation import Mutation
 from pymoo.core.population import Population
 from pymoo.core.sampling import Sampling
-from pymoo.core.variable import get
-from pymoo.operators.mutation.pm import PM
 from pymoo.operators.sampling.rnd import FloatRandomSampling
 from pymoo.util.display.output import Output
 
@@ -71,6 +70,7 @@ from pymoo_abc.archive import ParetoArchive, empty_front
 from pymoo_abc.budget import max_evaluations
 from pymoo_abc.diversity import guide_probabilities, isolation
 from pymoo_abc.fitness import pareto_fitness, roulette, weighted_fitness
+from pymoo_abc.mutation import DEFAULT_MUTATIONS, check_mutations, mutate_rows
 from pymoo_abc.output import AMOABCOutput
 from pymoo_abc.phi import PhiRule, get_phi
 from pymoo_abc.search import (
@@ -98,9 +98,6 @@ INITIAL_PER_SOURCE = 4
 
 # operator defaults (stateless; the output is deep-copied by ``Algorithm.setup``)
 FLOAT_RANDOM_SAMPLING = FloatRandomSampling()
-#: polynomial mutation of every candidate of a stuck source, each variable with probability
-#: ``1 / n_var`` (pymoo's default), distribution index 20
-POLYNOMIAL_MUTATION = PM(prob=1.0, eta=20)
 AMOABC_OUTPUT = AMOABCOutput()
 
 
@@ -176,26 +173,6 @@ def _check_dim_rate(dim_rate: Any) -> float | str:
     return check_number("dim_rate", dim_rate, 0, 1)
 
 
-def _check_mutation(mutation: Any) -> Mutation | None:
-    if mutation is not None and not isinstance(mutation, Mutation):
-        raise ValueError(f"mutation must be a pymoo Mutation or None, got {mutation!r}")
-    return mutation
-
-
-def mutate_array(
-    mutation: Mutation, problem: Any, X: np.ndarray, random_state: np.random.Generator
-) -> np.ndarray:
-    """``mutation.do`` on the rows of ``X``, without building a ``Population``.
-
-    The same draws and result as pymoo's :meth:`~pymoo.core.mutation.Mutation.do` (the
-    operator's ``_do`` on every row, then each row kept mutated with probability ``prob``),
-    at a quarter of its cost on a batch of 25.
-    """
-    Xp = mutation._do(problem, X, random_state=random_state)
-    keep = random_state.random(size=len(X)) <= get(mutation.prob, size=len(X))
-    return np.where(keep[:, None], Xp, X)
-
-
 def _check_sampling(sampling: Any) -> Sampling | Population | np.ndarray:
     if not isinstance(sampling, (Sampling, Population, np.ndarray)):
         raise ValueError(
@@ -269,14 +246,15 @@ class AMOABC(Algorithm):
     segment_guidance : float
         ``psi_max`` of the segment move (0: no pull). Default 3.0, twice ``guidance``; a weaker
         pull collapsed the ZDT fronts (:ref:`measured <defaults-segment-guidance>`).
-    mutation : Mutation or None
-        Applied, after the move, to the candidates of stuck sources (``mutate_after``): a step
-        that does not shrink with the colony's spread. Default
-        :data:`POLYNOMIAL_MUTATION`, pymoo's ``PM(prob=1.0, eta=20)``; ``None``: no mutation.
+    mutation : Mutation, sequence of Mutation, or None
+        Applied, after the move, to the candidates of stuck sources (``mutate_after``), each
+        mutated candidate taking one of the operators at random: a step that does not shrink
+        with the colony's spread. Default :data:`~pymoo_abc.mutation.DEFAULT_MUTATIONS`,
+        pymoo's ``PM(prob=1.0, eta=20)`` and ``PM(prob=1.0, eta=1)``, fine and coarse steps;
+        ``None``: no mutation (:ref:`measured <defaults-mutation>`).
     mutate_after : int
         Failures in a row from which a source's candidates are mutated (0: every candidate).
-        Default 5: it escapes ZDT4's local fronts and spreads DTLZ4 at no significant cost on
-        ZDT1, DTLZ2 or the paper's arenas (:ref:`measured <defaults-mutation>`).
+        Default 5 (:ref:`measured <defaults-mutation>`).
     waggle : bool
         The paper's waggle-dance memory (Section 5, "keep this direction as long as the
         fitness increased"): a source whose last move succeeded makes its next move (employed
@@ -310,7 +288,7 @@ class AMOABC(Algorithm):
         n_initial: int | None = None,
         segment_rate: float = 0.5,
         segment_guidance: float = 3.0,
-        mutation: Mutation | None = POLYNOMIAL_MUTATION,
+        mutation: Mutation | Sequence[Mutation] | None = DEFAULT_MUTATIONS,
         mutate_after: int = 5,
         waggle: bool = False,
         output: Output = AMOABC_OUTPUT,
@@ -341,7 +319,7 @@ class AMOABC(Algorithm):
         )
         self.segment_rate = check_number("segment_rate", segment_rate, 0, 1)
         self.segment_guidance = check_number("segment_guidance", segment_guidance, low=0)
-        self.mutation = _check_mutation(mutation)
+        self.mutation = check_mutations(mutation)
         self.mutate_after = check_int("mutate_after", mutate_after, low=0)
         self.waggle = check_bool("waggle", waggle)
         self.sampling = _check_sampling(sampling)
@@ -574,7 +552,7 @@ class AMOABC(Algorithm):
         if self.waggle_sign is not None:
             V = self._waggle_moves(V, parents, partner, phi, guide, psi)
         V = repair_bounds(V, X, self.xl, self.xu, self.repair, rng)
-        if self.mutation is not None:
+        if self.mutation:
             V = self._mutate(V, parents)
         return V
 
@@ -587,7 +565,7 @@ class AMOABC(Algorithm):
         if len(rows) == 0:
             return V
         V = V.copy()
-        V[rows] = mutate_array(self.mutation, self.problem, V[rows], self.random_state)
+        V[rows] = mutate_rows(self.mutation, self.problem, V[rows], self.random_state)
         return V
 
     def _segment_moves(self, V, X, partner, guide) -> np.ndarray:

@@ -17,18 +17,17 @@ import argparse
 import statistics
 from concurrent.futures import ProcessPoolExecutor
 
-from pymoo.operators.mutation.pm import PM
+from pymoo_abc.mutation import COARSE_MUTATION, FINE_MUTATION
 
 #: name -> AMOABC keyword arguments
 VARIANTS = {
     "none": {"mutation": None},
     "default": {},
+    "fine": {"mutation": FINE_MUTATION},
+    "coarse": {"mutation": COARSE_MUTATION},
     "after3": {"mutate_after": 3},
-    "after7": {"mutate_after": 7},
     "after10": {"mutate_after": 10},
     "always": {"mutate_after": 0},
-    "always-p0.5": {"mutate_after": 0, "mutation": PM(prob=0.5, eta=20)},
-    "after3-p0.5": {"mutate_after": 3, "mutation": PM(prob=0.5, eta=20)},
 }
 
 

@@ -10,7 +10,14 @@ from pymoo.optimize import minimize
 from pymoo.problems import get_problem
 
 from pymoo_abc import AMOABC
-from pymoo_abc.algorithm import POLYNOMIAL_MUTATION, mutate_array
+from pymoo_abc.mutation import (
+    COARSE_MUTATION,
+    DEFAULT_MUTATIONS,
+    FINE_MUTATION,
+    check_mutations,
+    mutate_array,
+    mutate_rows,
+)
 
 
 def final_F(problem="zdt1", n_eval=3000, seed=1, **kw):
@@ -33,16 +40,29 @@ class Identity(Mutation):
 # ---------------------------------------------------------------- options
 
 
-def test_default_is_pymoos_polynomial_mutation_after_five_failures():
+def test_default_is_fine_and_coarse_polynomial_mutation_after_five_failures():
     algo = AMOABC()
-    assert algo.mutation is POLYNOMIAL_MUTATION and isinstance(algo.mutation, PM)
+    assert algo.mutation == DEFAULT_MUTATIONS == (FINE_MUTATION, COARSE_MUTATION)
+    assert all(isinstance(m, PM) for m in algo.mutation)
+    assert [m.eta.value for m in algo.mutation] == [20, 1]
     assert algo.mutate_after == 5
 
 
-@pytest.mark.parametrize("value", ["pm", PM, 0.5])
+def test_mutation_is_normalised_to_a_tuple():
+    pm = PM(eta=5)
+    assert check_mutations(None) == () and AMOABC(mutation=None).mutation == ()
+    assert check_mutations(pm) == (pm,) and check_mutations([pm, pm]) == (pm, pm)
+
+
+@pytest.mark.parametrize("value", ["pm", PM, 0.5, []])
 def test_mutation_must_be_a_pymoo_mutation(value):
-    with pytest.raises(ValueError, match="mutation must be a pymoo Mutation or None, got"):
+    with pytest.raises(ValueError, match="mutation must be a pymoo Mutation, a sequence of them"):
         AMOABC(mutation=value)
+
+
+def test_a_sequence_names_its_first_non_mutation():
+    with pytest.raises(ValueError, match="mutation must hold pymoo Mutation operators only, got 3"):
+        AMOABC(mutation=[PM(), 3])
 
 
 @pytest.mark.parametrize("value", [-1, 2.0, "5", None])
@@ -109,14 +129,14 @@ def test_reproducible_from_the_seed():
 
 
 def test_quality_floor_on_zdt4():
-    # median over seeds 1-9 measured 0.10 (0.00 without mutation); seeds 1-11: 0.00-0.48
+    # median over seeds 1-9 measured 0.21 (0.00 without mutation); seeds 1-11: 0.001-0.345
     ref = np.full(2, 1.1)
     hv = [HV(ref_point=ref)(final_F("zdt4", n_eval=10000, seed=s)) for s in range(1, 10)]
     assert np.median(hv) > 0.03
 
 
 def test_quality_floor_on_dtlz4():
-    # measured 0.743-0.748 over seeds 1-11 (0.65-0.74 without mutation)
+    # measured 0.731-0.748 over seeds 1-11 (0.65-0.74 without mutation)
     F = final_F(get_problem("dtlz4", n_obj=3), n_eval=10000, seed=1)
     assert HV(ref_point=np.full(3, 1.1))(F) > 0.70
 
@@ -129,3 +149,16 @@ def test_mutate_array_is_pymoos_do_without_a_population(make):
     fast = mutate_array(make(), problem, X.copy(), np.random.default_rng(7))
     slow = make().do(problem, Population.new(X=X.copy()), random_state=np.random.default_rng(7))
     assert np.array_equal(fast, slow.get("X")) and not np.array_equal(fast, X)
+
+
+def test_mutate_rows_gives_each_row_one_operator():
+    problem = get_problem("zdt1")
+    X = np.random.default_rng(0).random((60, problem.n_var))
+    one = mutate_rows((FINE_MUTATION,), problem, X, np.random.default_rng(3))
+    assert np.array_equal(one, mutate_array(FINE_MUTATION, problem, X, np.random.default_rng(3)))
+    a, b = Identity(), Identity()
+    out = mutate_rows((a, b), problem, X, np.random.default_rng(3))
+    assert np.array_equal(out, X) and len(a.calls) == len(b.calls) == 1
+    seen = np.vstack(a.calls + b.calls)
+    assert len(seen) == len(X) and len(np.unique(seen, axis=0)) == len(X)
+    assert 10 < len(a.calls[0]) < 50  # drawn uniformly: 30 expected

@@ -1,0 +1,81 @@
+"""The mutation of stuck sources' candidates: pymoo ``Mutation`` operators applied to arrays.
+
+A source that has failed ``mutate_after`` times in a row gets its candidates mutated (see
+:class:`~pymoo_abc.AMOABC`). The default is two of pymoo's polynomial mutations, each mutated
+candidate taking one of them at random: a *fine* one (distribution index 20, steps of a few
+per cent of the bounds: it leaves ZDT4's local fronts) and a *coarse* one (index 1, steps
+spread over the whole box: it reaches MW1's feasible band, which lies on a plateau of the
+constraint violation); either alone lost one of the two.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from pymoo.core.mutation import Mutation
+from pymoo.core.variable import get
+from pymoo.operators.mutation.pm import PM
+
+#: steps of a few per cent of the bounds; each variable with probability ``1 / n_var``
+FINE_MUTATION = PM(prob=1.0, eta=20)
+#: steps spread over the whole box; each variable with probability ``1 / n_var``
+COARSE_MUTATION = PM(prob=1.0, eta=1)
+#: the default of ``AMOABC(mutation=...)``
+DEFAULT_MUTATIONS = (FINE_MUTATION, COARSE_MUTATION)
+
+
+def check_mutations(mutation: Any) -> tuple[Mutation, ...]:
+    """``mutation`` as a tuple of pymoo ``Mutation`` operators (empty for ``None``).
+
+    Raises
+    ------
+    ValueError
+        Naming the offending value, unless ``mutation`` is ``None``, a ``Mutation`` or a
+        non-empty sequence of them.
+    """
+    if mutation is None:
+        return ()
+    if isinstance(mutation, Mutation):
+        return (mutation,)
+    if isinstance(mutation, Sequence) and not isinstance(mutation, str) and len(mutation) > 0:
+        bad = [m for m in mutation if not isinstance(m, Mutation)]
+        if not bad:
+            return tuple(mutation)
+        raise ValueError(f"mutation must hold pymoo Mutation operators only, got {bad[0]!r}")
+    raise ValueError(
+        f"mutation must be a pymoo Mutation, a sequence of them or None, got {mutation!r}"
+    )
+
+
+def mutate_array(
+    mutation: Mutation, problem: Any, X: np.ndarray, random_state: np.random.Generator
+) -> np.ndarray:
+    """``mutation.do`` on the rows of ``X``, without building a ``Population``.
+
+    The same draws and result as pymoo's :meth:`~pymoo.core.mutation.Mutation.do` (the
+    operator's ``_do`` on every row, then each row kept mutated with probability ``prob``),
+    at a quarter of its cost on a batch of 25.
+    """
+    Xp = mutation._do(problem, X, random_state=random_state)
+    keep = random_state.random(size=len(X)) <= get(mutation.prob, size=len(X))
+    return np.where(keep[:, None], Xp, X)
+
+
+def mutate_rows(
+    mutations: Sequence[Mutation], problem: Any, X: np.ndarray, random_state: np.random.Generator
+) -> np.ndarray:
+    """Mutate every row of ``X`` by one of ``mutations``, drawn uniformly per row.
+
+    With a single operator nothing is drawn: the result is :func:`mutate_array`'s.
+    """
+    if len(mutations) == 1:
+        return mutate_array(mutations[0], problem, X, random_state)
+    pick = random_state.integers(0, len(mutations), size=len(X))
+    out = X.copy()
+    for k, mutation in enumerate(mutations):
+        rows = np.flatnonzero(pick == k)
+        if len(rows):
+            out[rows] = mutate_array(mutation, problem, X[rows], random_state)
+    return out
