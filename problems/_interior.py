@@ -42,27 +42,37 @@ def _as_segments(p: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, 
 def interior_length(p: np.ndarray, q: np.ndarray, edges: np.ndarray | PreparedEdges) -> np.ndarray:
     """Length of each segment inside the open interior (see :func:`problems.geometry`)."""
     p, q, scale = _as_segments(p, q)
+    return interior_of(p[:, 0], p[:, 1], q[:, 0], q[:, 1], edges, scale)
+
+
+def interior_of(px, py, qx, qy, edges, scale: float, steps=None) -> np.ndarray:
+    """:func:`interior_length` of checked segments given by coordinate arrays ``(n,)``.
+
+    ``scale`` is their largest absolute coordinate; ``steps``, if given, their ``(dx, dy,
+    length)`` (``q - p`` and ``sqrt(dx^2 + dy^2)``), as the problem shares them.
+    """
     pe = edges if isinstance(edges, PreparedEdges) else prepare_edges(edges)
-    n_seg = len(p)
-    out = np.zeros(n_seg)
+    n_seg = len(px)
     if n_seg == 0 or pe.n_edges == 0:
-        return out
+        return np.zeros(n_seg)
     eps = RTOL * max(pe.scale, scale)
+    cols = (px, py, qx, qy) + (() if steps is None else tuple(steps))
     # chunks of segments keep every temporary small (cache-resident, no fresh mmap pages)
     n_groups = max(len(pe.bbox), 1)
     step = SEGMENTS if SEGMENTS * n_groups > DENSE_PAIRS else max(1, BLOCK * 4 // n_groups)
     step = min(step, 1 << 16)  # chunk-local segment numbers fit in uint16 (see _pairs_length)
     if n_seg <= step:
-        return _chunk_length(p, q, pe, eps)
+        return _chunk_length(cols, pe, eps)
+    out = np.empty(n_seg)
     for s0 in range(0, n_seg, step):
-        out[s0 : s0 + step] = _chunk_length(p[s0 : s0 + step], q[s0 : s0 + step], pe, eps)
+        out[s0 : s0 + step] = _chunk_length([c[s0 : s0 + step] for c in cols], pe, eps)
     return out
 
 
-def _chunk_length(p: np.ndarray, q: np.ndarray, pe: PreparedEdges, eps: float) -> np.ndarray:
-    n_seg = len(p)
-    seg = _Segments(p, q, eps)
-    sg, gg = _candidate_pairs(seg, pe, eps)
+def _chunk_length(cols, pe: PreparedEdges, eps: float) -> np.ndarray:
+    seg = _Segments(*cols, eps=eps)
+    n_seg = len(seg.px)
+    sg, gg = _candidate_pairs(seg, pe)
     if len(sg) == 0:
         return np.zeros(n_seg)
     n_groups = len(pe.bbox)
@@ -79,22 +89,50 @@ def _chunk_length(p: np.ndarray, q: np.ndarray, pe: PreparedEdges, eps: float) -
     return out
 
 
+def _dense_pairs(seg: _Segments, box: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(segment, group) pairs whose bounding boxes overlap, by one dense comparison (ordered
+    by group)."""
+    side = np.ascontiguousarray(box.T)[:, :, None]  # xmin, ymin, xmax, ymax: (G, 1) each
+    hit = seg.lo_x <= side[2]
+    hit &= seg.hi_x >= side[0]
+    hit &= seg.lo_y <= side[3]
+    hit &= seg.hi_y >= side[1]
+    hit &= seg.live
+    gg, sg = np.divmod(np.flatnonzero(hit), len(seg.lo_x))
+    return sg, gg
+
+
+def _line_meets_box(nx, ny, nc, x0, y0, x1, y1) -> np.ndarray:
+    """Whether the lines ``nx y - ny x = nc`` (:class:`_Segments`) pass within ``2 eps`` of the
+    boxes ``[x0, x1] x [y0, y1]``: not all four corners beyond that on one side.
+
+    A ring whose box a segment's bounding box overlaps but its line misses has every vertex on
+    one side of the line: no crossing.
+    """
+    a0 = nx * y0
+    a1 = nx * y1
+    b0 = ny * x0
+    b1 = ny * x1
+    hi = np.maximum(a0, a1)
+    hi -= np.minimum(b0, b1)
+    hi -= nc
+    lo = np.minimum(a0, a1, out=a0)
+    lo -= np.maximum(b0, b1, out=b0)
+    lo -= nc
+    out = lo <= 2.0
+    out &= hi >= -2.0
+    return out
+
+
 def _box_pairs(seg: _Segments, box: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(segment, group) pairs whose bounding boxes overlap (closed boxes), in any order."""
+    """(segment, group) pairs whose bounding boxes overlap (closed boxes), by sorting.
+
+    Per axis, the rings sorted by their low side; a segment's candidates on that axis are one
+    contiguous run of that order (low side within [segment low - widest ring, segment high]);
+    each segment takes the axis with the shorter run, so rings far from a segment cost nothing
+    (a warehouse of shelves).
+    """
     live = seg.live
-    if len(seg.lo_x) * len(box) <= DENSE_PAIRS:  # few: one dense comparison
-        side = np.ascontiguousarray(box.T)[:, :, None]
-        hit = seg.lo_x <= side[2]
-        hit &= seg.hi_x >= side[0]
-        hit &= seg.lo_y <= side[3]
-        hit &= seg.hi_y >= side[1]
-        hit &= live
-        gg, sg = np.divmod(np.flatnonzero(hit), len(seg.lo_x))  # ordered by group
-        return sg, gg
-    # many rings (a warehouse of shelves): per axis, the rings sorted by their low side; a
-    # segment's candidates on that axis are one contiguous run of that order (low side within
-    # [segment low - widest ring, segment high]); each segment takes the axis with the shorter
-    # run, so rings far from a segment cost nothing
     runs = []
     for k, (low, high) in enumerate(((seg.lo_x, seg.hi_x), (seg.lo_y, seg.hi_y))):
         order = np.argsort(box[:, k], kind="stable")
@@ -119,11 +157,17 @@ def _box_pairs(seg: _Segments, box: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     return sg[hit], gg[hit]
 
 
-def _candidate_pairs(seg: _Segments, pe: PreparedEdges, eps: float):
-    """(segment, group) pairs whose segment meets the group's bounding box (or open chains)."""
+def _candidate_pairs(seg: _Segments, pe: PreparedEdges) -> tuple[np.ndarray, np.ndarray]:
+    """(segment, group) pairs whose segment's box and line meet the group's box (or open
+    chains, never culled)."""
     box = pe.bbox
-    sg, gg = _box_pairs(seg, box)
-    keep = _segment_meets_box(seg, sg, box.take(gg, axis=0), eps) | ~pe.cullable.take(gg)
+    if len(seg.lo_x) * len(box) <= DENSE_PAIRS:  # few: one dense comparison
+        sg, gg = _dense_pairs(seg, box)
+    else:
+        sg, gg = _box_pairs(seg, box)
+    corners = box.take(gg, axis=0).T
+    keep = _line_meets_box(seg.nx.take(sg), seg.ny.take(sg), seg.nc.take(sg), *corners)
+    keep |= ~pe.cullable.take(gg)
     sg, gg = sg[keep], gg[keep]
     if not pe.cullable.all():  # open chains are never culled
         so, go = np.nonzero(seg.live[:, None] & ~pe.cullable[None, :])
@@ -132,32 +176,37 @@ def _candidate_pairs(seg: _Segments, pe: PreparedEdges, eps: float):
 
 
 class _Segments:
-    """Per-segment quantities used by :func:`interior_length` (structure of arrays).
+    """Per-segment quantities used by :func:`interior_length` (structure of arrays), from the
+    end point coordinates and, when known, ``dx, dy, length``.
 
-    ``table`` holds the per-segment columns the dense pass gathers, so one row ``take`` fetches
-    them all: ``px, py, dx, dy, inv_dd, c0, tol``.
+    ``nx, ny, nc`` are the segment's direction and ``cross(d, p)`` divided by ``tol = |d| eps``:
+    ``nx vy - ny vx - nc`` is a vertex's signed distance to the line in units of ``eps``, so the
+    dense pass compares it with the scalars ``+-1``. ``table`` holds the columns that pass
+    gathers, so one row ``take`` fetches them all: ``px, py, dx, dy, inv_dd, nx, ny, nc``.
     """
 
-    def __init__(self, p: np.ndarray, q: np.ndarray, eps: float) -> None:
-        table = np.empty((len(p), 7))
-        self.table = table
-        table[:, 0:2] = p
-        np.subtract(q, p, out=table[:, 2:4])
-        self.px, self.py, self.dx, self.dy = table[:, 0], table[:, 1], table[:, 2], table[:, 3]
-        dd = self.dx * self.dx + self.dy * self.dy
-        self.length = np.sqrt(dd)
-        self.live = self.length > eps
+    def __init__(self, px, py, qx, qy, dx=None, dy=None, length=None, *, eps: float) -> None:
+        self.px, self.py = px, py
+        if dx is None:
+            dx, dy = qx - px, qy - py
+            length = np.sqrt(dx * dx + dy * dy)
+        self.dx, self.dy, self.length = dx, dy, length
+        self.live = length > eps
         with np.errstate(divide="ignore"):
-            self.inv_dd = np.where(self.live, 1.0 / dd, 0.0)
-        table[:, 4] = self.inv_dd
-        self.c0 = table[:, 5]
-        np.subtract(self.dx * self.py, self.dy * self.px, out=self.c0)
-        self.tol = table[:, 6]
-        np.multiply(self.length, eps, out=self.tol)
-        self.lo_x = np.minimum(p[:, 0], q[:, 0]) - eps
-        self.hi_x = np.maximum(p[:, 0], q[:, 0]) + eps
-        self.lo_y = np.minimum(p[:, 1], q[:, 1]) - eps
-        self.hi_y = np.maximum(p[:, 1], q[:, 1]) + eps
+            self.inv_dd = np.where(self.live, 1.0 / (length * length), 0.0)
+            scale = np.where(self.live, 1.0 / (length * eps), 0.0)
+        self.nx = self.dx * scale
+        self.ny = self.dy * scale
+        self.nc = self.nx * self.py
+        self.nc -= self.ny * self.px
+        cols = (self.px, self.py, self.dx, self.dy, self.inv_dd, self.nx, self.ny, self.nc)
+        self.table = np.empty((len(px), len(cols)))
+        for k, col in enumerate(cols):
+            self.table[:, k] = col
+        self.lo_x = np.minimum(px, qx) - eps
+        self.hi_x = np.maximum(px, qx) + eps
+        self.lo_y = np.minimum(py, qy) - eps
+        self.hi_y = np.maximum(py, qy) + eps
 
 
 def _params(rows: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -167,23 +216,6 @@ def _params(rows: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     ta = ((ends[:, 0] - px) * dx + (ends[:, 1] - py) * dy) * inv
     tb = ((ends[:, 2] - px) * dx + (ends[:, 3] - py) * dy) * inv
     return ta, tb
-
-
-def _segment_meets_box(seg: _Segments, s: np.ndarray, box: np.ndarray, eps: float) -> np.ndarray:
-    """Whether segments ``s`` (t in [0, 1]) meet boxes grown by ``eps`` (slab test)."""
-    t_in = np.zeros(len(s))
-    t_out = np.ones(len(s))
-    for pa, da, k in ((seg.px, seg.dx, 0), (seg.py, seg.dy, 1)):
-        pk = pa.take(s)
-        dk = da.take(s)
-        # a zero direction component gives +-huge (or 0 on the slab edge): never NaN
-        inv = 1.0 / np.where(dk == 0, 1e-300, dk)
-        with np.errstate(over="ignore"):
-            t0 = (box[:, k] - eps - pk) * inv
-            t1 = (box[:, k + 2] + eps - pk) * inv
-        np.maximum(t_in, np.minimum(t0, t1), out=t_in)
-        np.minimum(t_out, np.maximum(t0, t1), out=t_out)
-    return t_in <= t_out
 
 
 def _pairs_length(
@@ -227,14 +259,16 @@ def _pairs_length(
 
 
 def _edge_ends(pe: PreparedEdges) -> np.ndarray:
-    """Row ``g``: ``(x, y)`` of flat vertex ``g`` and of vertex ``g + 1`` (one take per edge)."""
+    """Row ``g``: ``(x, y)`` of flat vertex ``g`` and of vertex ``g + 1``, and their difference
+    (one take per edge)."""
     pvx, pvy = pe.vx.ravel(), pe.vy.ravel()
-    ends = np.empty((len(pvx), 4))
+    ends = np.empty((len(pvx), 6))
     ends[:, 0] = pvx
     ends[:, 1] = pvy
     ends[:-1, 2] = pvx[1:]
     ends[:-1, 3] = pvy[1:]
-    ends[-1, 2:] = ends[-1, :2]
+    ends[-1, 2:4] = ends[-1, :2]
+    np.subtract(ends[:, 2:4], ends[:, :2], out=ends[:, 4:])
     return ends
 
 
@@ -248,36 +282,26 @@ def _block_crossings(s, r, seg: _Segments, pe: PreparedEdges, ends: np.ndarray, 
     """
     width = pe.vx.shape[1]
     rows = seg.table.take(s, axis=0)
-    # |d| * signed distance of each vertex to the segment's line: dx vy - dy vx - c0
+    # signed distance of each vertex to the segment's line, in units of eps: nx vy - ny vx - nc
     c = pe.vy.take(r, axis=0)
-    c *= rows[:, 2:3]
+    c *= rows[:, 5:6]
     w = pe.vx.take(r, axis=0)
-    w *= rows[:, 3:4]
+    w *= rows[:, 6:7]
     c -= w
-    c -= rows[:, 5:6]
-    tol = rows[:, 6:7]
-    above_l = c > tol  # on-line vertices count as below
+    c -= rows[:, 7:8]
+    al = (c > 1.0).ravel()  # above the line; on-line vertices count as below
     np.abs(c, out=w)
-    on = w <= tol  # within tol of the line
-    chunk_on = bool(on.any())
-    al, onf = above_l.ravel(), on.ravel()
+    chunk_on = bool(w.min() <= 1.0)  # some vertex within eps of its segment's line
     edge = edge[: len(al) - 1]
     if chunk_on:
+        onf = (w <= 1.0).ravel()
         ar = al | onf  # ... or as above
         x_l = al[1:] != al[:-1]
         x_r = ar[1:] != ar[:-1]
         x = x_l | x_r
         x &= edge
         f = np.flatnonzero(x)
-        x = onf[1:] & onf[:-1]  # edges lying on the line
-        x &= edge
-        col = np.flatnonzero(x)
-        if len(col):
-            ic = col // width
-            gv = r.take(ic) * width + (col - ic * width)  # vertex index in pe.vx
-            ta, tb = _params(rows.take(ic, axis=0), ends.take(gv, axis=0))
-            ov = np.clip(np.maximum(ta, tb), 0, 1) - np.clip(np.minimum(ta, tb), 0, 1)
-            overlap += np.bincount(s.take(ic), weights=ov, minlength=len(overlap))
+        _add_overlap(onf, edge, s, r, rows, ends, width, overlap)
     else:
         x = al[1:] != al[:-1]
         x &= edge
@@ -286,17 +310,44 @@ def _block_crossings(s, r, seg: _Segments, pe: PreparedEdges, ends: np.ndarray, 
         return None
     i = f // width  # f: flat index of the edge's first vertex in the (pairs, width) block
     gv = r.take(i) * width + (f - i * width)  # ... and in pe.vx
-    cf = c.ravel()
-    ca = cf.take(f)
-    cb = cf.take(f + 1)
-    ta, tb = _params(rows.take(i, axis=0), ends.take(gv, axis=0))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = (ca * tb - cb * ta) / (ca - cb)
-    if not chunk_on:
-        return s.take(i), t, None, None
+    rc = rows.take(i, axis=0)
+    ec = ends.take(gv, axis=0)
+    if not chunk_on:  # every crossing edge has an end point at least eps on either side
+        return s.take(i), _crossing(rc, ec), None, None
+    with np.errstate(divide="ignore", invalid="ignore"):  # an edge ending on the line
+        t = _crossing(rc, ec)
     # snap on-line vertices: use their own parameter
+    ta, tb = _params(rc, ec)
     t = np.where(onf.take(f), ta, np.where(onf.take(f + 1), tb, t))
     return s.take(i), t, x_l.take(f), x_r.take(f)
+
+
+def _crossing(rows: np.ndarray, ends: np.ndarray) -> np.ndarray:
+    """Parameter ``t`` where the lines of segments ``rows`` meet edges ``ends`` (rows of
+    :attr:`_Segments.table` and :func:`_edge_ends`): ``cross(a - p, e) / cross(d, e)``."""
+    ax = ends[:, 0] - rows[:, 0]
+    ay = ends[:, 1] - rows[:, 1]
+    ex, ey = ends[:, 4], ends[:, 5]
+    ax *= ey
+    ay *= ex
+    ax -= ay
+    den = rows[:, 2] * ey
+    den -= rows[:, 3] * ex
+    ax /= den
+    return ax
+
+
+def _add_overlap(onf, edge, s, r, rows, ends, width, overlap) -> None:
+    """Add to ``overlap`` the length each segment shares with edges lying on its line."""
+    x = onf[1:] & onf[:-1]
+    x &= edge
+    col = np.flatnonzero(x)
+    if len(col):
+        ic = col // width
+        gv = r.take(ic) * width + (col - ic * width)  # vertex index in pe.vx
+        ta, tb = _params(rows.take(ic, axis=0), ends.take(gv, axis=0))
+        ov = np.clip(np.maximum(ta, tb), 0, 1) - np.clip(np.minimum(ta, tb), 0, 1)
+        overlap += np.bincount(s.take(ic), weights=ov, minlength=len(overlap))
 
 
 def _alternating_sum(

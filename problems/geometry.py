@@ -32,12 +32,13 @@ with ``overlap`` the length the segment shares with collinear edges.  This is wh
 "running along an edge" count 0 without knowing any edge orientation.
 
 Cost: the edges are grouped into rings (closed chains, :func:`prepare_edges`); a ring whose
-bounding box a segment misses (bounding-box test, then an exact segment-box slab test) is
-skipped -- a ring the segment does not meet adds an even number of crossings on each side of
-it, which cannot change the alternating sum.  The remaining (segment, ring) pairs are processed
-densely over the ring's vertices: linear in segments x edges in the worst case, in practice
-segments x (edges of the rings each segment actually approaches).  Everything runs in chunks
-of a few thousand elements, so memory stays bounded and the temporaries stay in cache.
+bounding box a segment misses (bounding-box test, then a test that the segment's line passes
+the box: its four corners not all on one side) is skipped -- a ring the segment does not meet
+adds an even number of crossings on each side of it, which cannot change the alternating sum.
+The remaining (segment, ring) pairs are processed densely over the ring's vertices: linear in
+segments x edges in the worst case, in practice segments x (edges of the rings each segment
+actually approaches).  Everything runs in chunks of a few thousand elements, so memory stays
+bounded and the temporaries stay in cache.
 
 Robot pairs (:func:`min_sync_distance`, :func:`separation_shortfall`, :func:`close_pairs`)
 -----------------------------------------------------------------------------------------------

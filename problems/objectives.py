@@ -38,6 +38,8 @@ from collections.abc import Callable
 
 import numpy as np
 
+from .trajectory import _lengths
+
 __all__ = [
     "OBJECTIVES",
     "evaluate",
@@ -57,23 +59,33 @@ def _check(paths: np.ndarray) -> np.ndarray:
 
 
 class _Segments:
-    """Segment components of polylines ``x`` (N, R, K, 2), computed once and shared."""
+    """Segment components of polylines ``x`` (N, R, K, 2), computed once and shared.
 
-    def __init__(self, x: np.ndarray, arrival: np.ndarray | None = None) -> None:
+    ``sx, sy`` (N, R, K - 1) are the segments' components, ``length`` their lengths
+    ``sqrt(sx^2 + sy^2)`` and ``scale`` the largest absolute coordinate; pass them when they
+    are known already (the problem shares them with its constraints).
+    """
+
+    def __init__(
+        self,
+        x: np.ndarray,
+        arrival: np.ndarray | None = None,
+        steps: tuple[np.ndarray, np.ndarray, np.ndarray, float] | None = None,
+    ) -> None:
         self.x = x
         self._arrival = arrival
-        self.sx = x[:, :, 1:, 0] - x[:, :, :-1, 0]  # (N, R, K-1)
-        self.sy = x[:, :, 1:, 1] - x[:, :, :-1, 1]
-        self.dd = self.sx * self.sx + self.sy * self.sy
+        if steps is None:
+            sx = x[:, :, 1:, 0] - x[:, :, :-1, 0]
+            sy = x[:, :, 1:, 1] - x[:, :, :-1, 1]
+            steps = sx, sy, _lengths(sx, sy), float(np.abs(x).max()) if x.size else 0.0
+        self.sx, self.sy, self.length, self.scale = steps
         self._robot_lengths: np.ndarray | None = None
 
     @property
     def robot_lengths(self) -> np.ndarray:
         """Path length of every robot, shape (N, R)."""
         if self._robot_lengths is None:
-            # from the squared lengths that smoothness shares, not trajectory.segment_lengths:
-            # its hypot differs in the last bit, and seeded runs diverge on such ties
-            self._robot_lengths = np.sqrt(self.dd).sum(axis=2)
+            self._robot_lengths = self.length.sum(axis=2)
         return self._robot_lengths
 
     @property
@@ -153,9 +165,8 @@ def _flowtime(seg: _Segments) -> np.ndarray:
 
 
 def _smoothness(seg: _Segments) -> np.ndarray:
-    x, sx, sy = seg.x, seg.sx, seg.sy
-    scale = float(np.abs(x).max()) if x.size else 0.0
-    good = seg.dd > (1e-12 * max(scale, 1e-150)) ** 2
+    sx, sy = seg.sx, seg.sy
+    good = seg.length > 1e-12 * max(seg.scale, 1e-150)
     if good.all():  # no zero-length segment: turns between consecutive segments
         ux, uy, vx, vy = sx[..., :-1], sy[..., :-1], sx[..., 1:], sy[..., 1:]
         return np.arctan2(np.abs(ux * vy - uy * vx), ux * vx + uy * vy).sum(axis=(1, 2))
@@ -206,16 +217,20 @@ def evaluate(
         arrival = np.asarray(arrival, dtype=float)
         if arrival.shape != x.shape[:2]:
             raise ValueError(f"arrival must have shape {x.shape[:2]}, got {arrival.shape}")
-    seg = _Segments(x, arrival)
+    return _evaluate(_Segments(x, arrival), names)
+
+
+def _evaluate(seg: _Segments, names: tuple[str, ...] | list[str]) -> np.ndarray:
+    """:func:`evaluate` of checked segments (known names)."""
     shared = {
         "length": _length,
         "makespan": _makespan,
         "flowtime": _flowtime,
         "smoothness": _smoothness,
     }
-    out = np.empty((len(x), len(names)))
+    out = np.empty((len(seg.x), len(names)))
     for j, name in enumerate(names):
-        out[:, j] = shared[name](seg) if name in shared else OBJECTIVES[name](x)
+        out[:, j] = shared[name](seg) if name in shared else OBJECTIVES[name](seg.x)
     return out
 
 

@@ -35,11 +35,13 @@ from typing import Any
 import numpy as np
 from pymoo.core.problem import Problem
 
+from ._interior import interior_of
 from .arena import Arena
 from .geometry import interior_length, prepare_edges, separation_shortfall
 from .objectives import OBJECTIVES
-from .objectives import evaluate as _objectives
-from .trajectory import arrival_times, schedule
+from .objectives import _evaluate as _objective_values
+from .objectives import _Segments as _ObjectiveSegments
+from .trajectory import _lengths, _schedule, arrival_times, schedule
 from .validation import check_choice, check_int, check_number
 
 __all__ = ["MultiRobotPathProblem", "TIMINGS", "CONFLICTS", "resolve_max_wait"]
@@ -304,10 +306,15 @@ class MultiRobotPathProblem(Problem):
         p = paths[:, :, :-1].reshape(-1, 2)
         q = paths[:, :, 1:].reshape(-1, 2)
         inside = interior_length(p, q, self._edges).reshape(n, n_rob, k - 1).sum(axis=2)
-        if n_rob < 2:
+        return self._columns(inside, times, paths if points is None else points)
+
+    def _columns(
+        self, inside: np.ndarray, times: np.ndarray | None, points: np.ndarray
+    ) -> np.ndarray:
+        """``G`` from the robots' interior lengths ``(N, R)`` and their trajectories."""
+        if points.shape[1] < 2:
             return inside
         sep = self.arena.min_separation
-        points = paths if points is None else points
         if self.conflicts == "worst":
             short = _worst_pair(points, sep, times)
         else:
@@ -316,9 +323,26 @@ class MultiRobotPathProblem(Problem):
 
     def _evaluate(self, x: np.ndarray, out: dict[str, Any], *args: Any, **kwargs: Any) -> None:
         paths = self.decode(x)
-        times, points = schedule(paths, *self.decode_timing(x))
-        out["F"] = _objectives(paths, self.objectives, arrival=arrival_times(times))
-        out["G"] = self.constraints(paths, times, points)
+        # segments once, shared by the schedule, the objectives and the interior kernel
+        sx = paths[:, :, 1:, 0] - paths[:, :, :-1, 0]
+        sy = paths[:, :, 1:, 1] - paths[:, :, :-1, 1]
+        length = _lengths(sx, sy)
+        times, points = _schedule(paths, *self.decode_timing(x), length)
+        scale = float(np.abs(paths).max()) if paths.size else 0.0
+        if not np.isfinite(scale):  # the maximum propagates NaN and inf
+            raise ValueError("segment end points contain NaN or inf")
+        seg = _ObjectiveSegments(paths, arrival_times(times), (sx, sy, length, scale))
+        out["F"] = _objective_values(seg, self.objectives)
+        inside = interior_of(
+            paths[:, :, :-1, 0].ravel(),
+            paths[:, :, :-1, 1].ravel(),
+            paths[:, :, 1:, 0].ravel(),
+            paths[:, :, 1:, 1].ravel(),
+            self._edges,
+            scale,
+            (sx.ravel(), sy.ravel(), length.ravel()),
+        )
+        out["G"] = self._columns(inside.reshape(length.shape).sum(axis=2), times, points)
 
     # --- reference ----------------------------------------------------------------------------
     def reference_lengths(self) -> np.ndarray:

@@ -36,6 +36,7 @@ __all__ = [
 #: Rules of :func:`resample_polyline` for sharing spare points out over the segments.
 SPREADS = ("longest", "proportional")
 
+
 def segment_lengths(paths: np.ndarray) -> np.ndarray:
     """Lengths of the segments of polylines, ``(..., K, 2) -> (..., K - 1)``.
 
@@ -44,8 +45,16 @@ def segment_lengths(paths: np.ndarray) -> np.ndarray:
     >>> segment_lengths(np.array([[0.0, 0.0], [3.0, 4.0], [3.0, 4.0]]))
     array([5., 0.])
     """
-    d = np.diff(np.asarray(paths, dtype=float), axis=-2)
-    return np.hypot(d[..., 0], d[..., 1])
+    x = np.asarray(paths, dtype=float)
+    return _lengths(x[..., 1:, 0] - x[..., :-1, 0], x[..., 1:, 1] - x[..., :-1, 1])
+
+
+def _lengths(dx: np.ndarray, dy: np.ndarray) -> np.ndarray:
+    """``sqrt(dx^2 + dy^2)`` (not ``hypot``: the same bits as the objectives' and the interior
+    kernel's squared lengths, and cheaper)."""
+    out = dx * dx
+    out += dy * dy
+    return np.sqrt(out, out=out)
 
 
 def polyline_lengths(paths: np.ndarray) -> np.ndarray:
@@ -67,7 +76,11 @@ def arc_lengths(paths: np.ndarray) -> np.ndarray:
     >>> arc_lengths(np.array([[0.0, 0.0], [3.0, 4.0], [3.0, 0.0]]))
     array([0., 5., 9.])
     """
-    seg = segment_lengths(paths)
+    return _cumulative(segment_lengths(paths))
+
+
+def _cumulative(seg: np.ndarray) -> np.ndarray:
+    """Arc lengths from segment lengths ``(..., K - 1) -> (..., K)``."""
     out = np.zeros(seg.shape[:-1] + (seg.shape[-1] + 1,))
     np.cumsum(seg, axis=-1, out=out[..., 1:])
     return out
@@ -109,9 +122,16 @@ def schedule(
     x = np.asarray(paths, dtype=float)
     if x.ndim < 2 or x.shape[-1] != 2 or x.shape[-2] < 2:
         raise ValueError(f"paths must have shape (..., K, 2) with K >= 2, got {x.shape}")
+    return _schedule(x, delays, waits, segment_lengths(x))
+
+
+def _schedule(
+    x: np.ndarray, delays: np.ndarray | None, waits: np.ndarray | None, seg: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`schedule` of checked polylines ``x`` with their segment lengths ``seg``."""
     lead, k = x.shape[:-2], x.shape[-2]
     if delays is None and waits is None:
-        return arc_lengths(x), x
+        return _cumulative(seg), x
     dwell = np.zeros(lead + (k,))
     for name, value, where in (("delays", delays, 0), ("waits", waits, slice(1, -1))):
         if value is None:
@@ -124,7 +144,7 @@ def schedule(
             raise ValueError(f"{name} must have shape {want}, got {v.shape}") from None
         if not np.all(np.isfinite(v)) or np.any(v < 0):
             raise ValueError(f"{name} must be finite and >= 0")
-    step = segment_lengths(x) + dwell[..., :-1]  # arrival at j-1 -> arrival at j
+    step = seg + dwell[..., :-1]  # arrival at j-1 -> arrival at j
     arrive = np.zeros(lead + (k,))
     np.cumsum(step, axis=-1, out=arrive[..., 1:])
     times = np.empty(lead + (2 * k,))
@@ -244,9 +264,7 @@ def resample_polyline(path: np.ndarray, n_points: int, *, spread: str = "longest
     n_points = check_int("n_points", n_points, low=2)
     check_choice("spread", spread, SPREADS)
     d = np.diff(x, axis=0)
-    # sqrt(dx^2 + dy^2) rather than segment_lengths' hypot: the two differ in the last bit, and
-    # the arc-length positions (hence every seeded start built on them) stay as they were
-    seg = np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])
+    seg = _lengths(d[:, 0], d[:, 1])
     spare = n_points - len(x)
     if spare < 0:
         cum = np.concatenate([[0.0], np.cumsum(seg)])
