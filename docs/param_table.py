@@ -27,6 +27,9 @@ def _description(lines: list[str]) -> str:
     return " ".join(s.strip() for s in lines).strip()
 
 
+_PLAIN = (str, int, float, bool, type(None))
+
+
 def _default(param: inspect.Parameter) -> str:
     if param.kind is inspect.Parameter.VAR_KEYWORD:
         return ""
@@ -38,9 +41,6 @@ def _default(param: inspect.Parameter) -> str:
     if isinstance(value, (*_PLAIN, tuple)):
         return f"``{value!r}``"
     return f"``{_call(value)}``"
-
-
-_PLAIN = (str, int, float, bool, type(None))
 
 
 def _call(value: Any) -> str:

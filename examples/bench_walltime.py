@@ -18,12 +18,16 @@ import time
 
 from pymoo.optimize import minimize
 
+from pymoo_abc.cli.parser import int_between
 from pymoo_abc.cli.registry import (
     get_algorithm_spec,
     get_problem_spec,
     known_problems,
     suite_problems,
 )
+
+#: argparse type of the counts: an integer >= 1
+POSITIVE = int_between(1)
 
 
 def seconds(problem_name: str, algorithm: str, n_eval: int, seed: int) -> float:
@@ -36,23 +40,12 @@ def seconds(problem_name: str, algorithm: str, n_eval: int, seed: int) -> float:
     return time.perf_counter() - t0
 
 
-def _positive(text: str) -> int:
-    """An argparse type: an integer >= 1."""
-    try:
-        value = int(text)
-    except ValueError:
-        value = 0
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text!r}")
-    return value
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description="AMOABC against NSGA-II: wall time")
     parser.add_argument("--problems", nargs="+", default=list(suite_problems("standard")))
-    parser.add_argument("--n-eval", type=_positive, default=10000)
-    parser.add_argument("--repeat", type=_positive, default=3)
-    parser.add_argument("--seed", type=_positive, default=1)
+    parser.add_argument("--n-eval", type=POSITIVE, default=10000)
+    parser.add_argument("--repeat", type=POSITIVE, default=3)
+    parser.add_argument("--seed", type=POSITIVE, default=1)
     args = parser.parse_args()
     unknown = [p for p in args.problems if p not in known_problems()]
     if unknown:

@@ -17,8 +17,12 @@ import argparse
 import statistics
 from concurrent.futures import ProcessPoolExecutor
 
+from pymoo_abc.cli.parser import int_between
 from pymoo_abc.cli.registry import known_problems
 from pymoo_abc.mutation import COARSE_MUTATION, FINE_MUTATION
+
+#: argparse type of the counts: an integer >= 1
+POSITIVE = int_between(1)
 
 #: name -> AMOABC keyword arguments
 VARIANTS = {
@@ -50,26 +54,15 @@ def run(job: tuple[str, str, int, int]) -> float:
     return run_task(task).hv
 
 
-def _positive(text: str) -> int:
-    """An argparse type: an integer >= 1."""
-    try:
-        value = int(text)
-    except ValueError:
-        value = 0
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text!r}")
-    return value
-
-
 def main() -> None:
     from scipy.stats import ranksums
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--problems", nargs="+", default=["zdt1", "zdt3", "zdt4", "dtlz2"])
     parser.add_argument("--variants", nargs="+", choices=VARIANTS, default=["none", "default"])
-    parser.add_argument("--seeds", type=_positive, default=11)
-    parser.add_argument("--n-eval", type=_positive, default=10000)
-    parser.add_argument("--workers", type=_positive, default=2)
+    parser.add_argument("--seeds", type=POSITIVE, default=11)
+    parser.add_argument("--n-eval", type=POSITIVE, default=10000)
+    parser.add_argument("--workers", type=POSITIVE, default=2)
     args = parser.parse_args()
     unknown = [p for p in args.problems if p not in known_problems()]
     if unknown:

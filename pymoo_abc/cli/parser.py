@@ -43,7 +43,7 @@ class _Parser(argparse.ArgumentParser):
 # --------------------------------------------------------------------------------------------
 
 
-def _int_between(low: int, high: int | None = None):
+def int_between(low: int, high: int | None = None):
     """An argparse type: an integer in ``[low, high]``, with a one-line error otherwise.
 
     Integral numbers in exponent notation (``1e5``) are accepted.
@@ -82,9 +82,9 @@ def _seconds(text: str) -> float:
     return value
 
 
-_positive_int = _int_between(1)
-_nonneg_int = _int_between(0)
-_seed = _int_between(0, MAX_SEED)
+_positive_int = int_between(1)
+_nonneg_int = int_between(0)
+_seed = int_between(0, MAX_SEED)
 
 
 def _names(text: str) -> list[str]:
@@ -150,7 +150,7 @@ def _workers_parent() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(add_help=False)
     p.add_argument(
         "--workers",
-        type=_int_between(1, MAX_WORKERS),
+        type=int_between(1, MAX_WORKERS),
         default=None,
         help="local worker processes (default: all cores)",
     )
@@ -162,7 +162,7 @@ def _budget_parent(required: bool) -> argparse.ArgumentParser:
     what = "evaluations per run" if required else f"evaluation budget (default {DEFAULT_N_EVAL})"
     p.add_argument(
         "--n-eval",
-        type=_int_between(1, MAX_N_EVAL),
+        type=int_between(1, MAX_N_EVAL),
         required=required,
         default=None if required else DEFAULT_N_EVAL,
         help=f"{what}, at most {MAX_N_EVAL:.0e}",
@@ -241,7 +241,7 @@ def _add_bench(sub, shared: dict) -> None:
         required=True, metavar="NAME", help=f"algorithms: {', '.join(ALGORITHMS)}",
     )  # fmt: skip
     b.add_argument(
-        "--seeds", type=_int_between(1, MAX_SEEDS), required=True,
+        "--seeds", type=int_between(1, MAX_SEEDS), required=True,
         help=f"seeds 1..N per pair (N <= {MAX_SEEDS})",
     )  # fmt: skip
     b.add_argument("--out", required=True, metavar="DIR", help="output directory")

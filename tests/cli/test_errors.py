@@ -178,9 +178,9 @@ def test_too_many_runs_are_refused_at_once(run_cli, tmp_path):
 
 
 def test_numbers_in_exponent_notation_are_integers(run_cli):
-    from pymoo_abc.cli.parser import _int_between
+    from pymoo_abc.cli.parser import int_between
 
-    parse = _int_between(1, 100)
+    parse = int_between(1, 100)
     assert parse("1e2") == 100 and parse("7") == 7
     for bad in ("1.5", "nan", "1e3", "0", "x"):
         with pytest.raises(argparse.ArgumentTypeError):
