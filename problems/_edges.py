@@ -38,6 +38,12 @@ class PreparedEdges(NamedTuple):
         Largest absolute edge coordinate.
     n_edges : int
         Number of non-degenerate input edges.
+    ends : ndarray, shape (n_rows * (width + 1), 6)
+        Row ``g``: ``(x, y)`` of flat vertex ``g`` (of ``vx.ravel()``, ``vy.ravel()``), of
+        vertex ``g + 1``, and their difference (one ``take`` per edge).
+    lines : ndarray, shape (n_rows, 3, width + 1)
+        ``(vy, -vx, -1)`` per row: ``(nx, ny, nc) @ lines[j]`` is ``nx vy - ny vx - nc`` for
+        every vertex of row ``j`` (one matrix product per row in the dense pass).
     """
 
     bbox: np.ndarray
@@ -48,6 +54,8 @@ class PreparedEdges(NamedTuple):
     row_group: np.ndarray
     scale: float
     n_edges: int
+    ends: np.ndarray
+    lines: np.ndarray
 
 
 def prepare_edges(edges: np.ndarray) -> PreparedEdges:
@@ -87,6 +95,8 @@ def prepare_edges(edges: np.ndarray) -> PreparedEdges:
             np.zeros(0, np.intp),
             0.0,
             0,
+            np.zeros((0, 6)),
+            np.zeros((0, 3, 2)),
         )
     brk = np.any(e[1:, 0] != e[:-1, 1], axis=1)
     starts = np.flatnonzero(np.concatenate(([True], brk)))
@@ -104,7 +114,22 @@ def prepare_edges(edges: np.ndarray) -> PreparedEdges:
     )
     vx, vy, row_group = _rows(e, group)
     vc = vx + 1j * vy
-    return PreparedEdges(bbox, closed, vx, vy, vc, row_group, float(np.abs(e).max()), n)
+    lines = np.stack([vy, -vx, np.full_like(vx, -1.0)], axis=1)
+    scale = float(np.abs(e).max())
+    return PreparedEdges(bbox, closed, vx, vy, vc, row_group, scale, n, _ends(vx, vy), lines)
+
+
+def _ends(vx: np.ndarray, vy: np.ndarray) -> np.ndarray:
+    """:attr:`PreparedEdges.ends` of the padded rows ``vx``, ``vy``."""
+    pvx, pvy = vx.ravel(), vy.ravel()
+    ends = np.empty((len(pvx), 6))
+    ends[:, 0] = pvx
+    ends[:, 1] = pvy
+    ends[:-1, 2] = pvx[1:]
+    ends[:-1, 3] = pvy[1:]
+    ends[-1, 2:4] = ends[-1, :2]
+    np.subtract(ends[:, 2:4], ends[:, :2], out=ends[:, 4:])
+    return ends
 
 
 def _rows(e: np.ndarray, group: np.ndarray):

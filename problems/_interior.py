@@ -8,6 +8,8 @@ sum.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from ._edges import PreparedEdges, prepare_edges
@@ -83,6 +85,8 @@ def _chunk_length(cols, pe: PreparedEdges, eps: float) -> np.ndarray:
         count = np.bincount(pe.row_group, minlength=n_groups).take(gg)
         rp = np.repeat(first.take(gg) - np.cumsum(count) + count, count) + np.arange(count.sum())
         sp = np.repeat(sg, count)
+        by_row = np.argsort(rp, kind="stable")  # (group, segment, row) -> (row, segment)
+        sp, rp = sp.take(by_row), rp.take(by_row)
     out = _pairs_length(sp, rp, seg, pe, n_seg)
     out *= seg.length
     out[out <= eps] = 0.0
@@ -159,19 +163,21 @@ def _box_pairs(seg: _Segments, box: np.ndarray) -> tuple[np.ndarray, np.ndarray]
 
 def _candidate_pairs(seg: _Segments, pe: PreparedEdges) -> tuple[np.ndarray, np.ndarray]:
     """(segment, group) pairs whose segment's box and line meet the group's box (or open
-    chains, never culled)."""
+    chains, never culled), ordered by group, then segment, whichever way they were found."""
     box = pe.bbox
     if len(seg.lo_x) * len(box) <= DENSE_PAIRS:  # few: one dense comparison
         sg, gg = _dense_pairs(seg, box)
     else:
-        sg, gg = _box_pairs(seg, box)
+        sg, gg = _box_pairs(seg, box)  # by segment
+        by_group = np.argsort(gg, kind="stable")
+        sg, gg = sg.take(by_group), gg.take(by_group)
     corners = box.take(gg, axis=0).T
     keep = _line_meets_box(seg.nx.take(sg), seg.ny.take(sg), seg.nc.take(sg), *corners)
     keep |= ~pe.cullable.take(gg)
     sg, gg = sg[keep], gg[keep]
     if not pe.cullable.all():  # open chains are never culled
         so, go = np.nonzero(seg.live[:, None] & ~pe.cullable[None, :])
-        sg, gg = np.unique(np.stack([np.concatenate([sg, so]), np.concatenate([gg, go])]), axis=1)
+        gg, sg = np.unique(np.stack([np.concatenate([gg, go]), np.concatenate([sg, so])]), axis=1)
     return sg, gg
 
 
@@ -221,18 +227,17 @@ def _params(rows: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]
 def _pairs_length(
     sp: np.ndarray, rp: np.ndarray, seg: _Segments, pe: PreparedEdges, n_seg: int
 ) -> np.ndarray:
-    """Fraction of each segment inside the region, from its (segment, row) pairs."""
+    """Fraction of each segment inside the region, from its (segment, row) pairs (ordered by
+    row)."""
     width = pe.vx.shape[1]
     per = max(1, BLOCK // width)
     found: list[tuple] = []  # per block: segments, parameters, left / right flags (or None)
     overlap = np.zeros(n_seg)
-    ends = _edge_ends(pe)
-    # flat index j of a block is an edge (j, j + 1) unless j ends a row
-    edge = np.ones((min(per, len(sp)), width), bool)
-    edge[:, -1] = False
-    edge = edge.ravel()
+    run = np.zeros(len(pe.vx) + 1, np.intp)  # the pairs of row j are run[j]:run[j + 1]
+    np.cumsum(np.bincount(rp, minlength=len(pe.vx)), out=run[1:])
+    edge = _edge_mask(per, width)
     for k0 in range(0, len(sp), per):
-        block = _block_crossings(sp[k0 : k0 + per], rp[k0 : k0 + per], seg, pe, ends, overlap, edge)
+        block = _block_crossings(sp[k0 : k0 + per], rp, k0, run, seg, pe, overlap, edge)
         if block is not None:
             found.append(block)
     if not found:
@@ -258,73 +263,105 @@ def _pairs_length(
     return np.maximum(total, 0.0) * 0.5
 
 
-def _edge_ends(pe: PreparedEdges) -> np.ndarray:
-    """Row ``g``: ``(x, y)`` of flat vertex ``g`` and of vertex ``g + 1``, and their difference
-    (one take per edge)."""
-    pvx, pvy = pe.vx.ravel(), pe.vy.ravel()
-    ends = np.empty((len(pvx), 6))
-    ends[:, 0] = pvx
-    ends[:, 1] = pvy
-    ends[:-1, 2] = pvx[1:]
-    ends[:-1, 3] = pvy[1:]
-    ends[-1, 2:4] = ends[-1, :2]
-    np.subtract(ends[:, 2:4], ends[:, :2], out=ends[:, 4:])
-    return ends
+@functools.lru_cache(maxsize=8)
+def _edge_mask(n_pairs: int, width: int) -> np.ndarray:
+    """Flat ``(n_pairs, width)`` mask: index ``j`` of a block is an edge ``(j, j + 1)`` unless
+    ``j`` ends a row (read-only, cached)."""
+    edge = np.ones((n_pairs, width), bool)
+    edge[:, -1] = False
+    edge = edge.ravel()
+    edge.flags.writeable = False
+    return edge
 
 
-def _block_crossings(s, r, seg: _Segments, pe: PreparedEdges, ends: np.ndarray, overlap, edge):
+def _line_distances(s, rp, k0: int, run, seg: _Segments, pe: PreparedEdges):
+    """Rows of :attr:`_Segments.table` of the block's pairs ``(s, rp[k0:k0 + len(s)])`` and the
+    signed distance ``nx vy - ny vx - nc`` of every vertex of each pair's row to the segment's
+    line, in units of eps: ``(n_pairs, width)``, one matrix product per row."""
+    rows = seg.table.take(s, axis=0)
+    coef = rows[:, 5:8]  # nx, ny, nc
+    c = np.empty((len(s), pe.vx.shape[1]))
+    k1 = k0 + len(s)
+    for j in range(int(rp[k0]), int(rp[k1 - 1]) + 1):
+        a, b = max(int(run[j]), k0) - k0, min(int(run[j + 1]), k1) - k0
+        if b > a:
+            np.matmul(coef[a:b], pe.lines[j], out=c[a:b])
+    return rows, c
+
+
+def _block_crossings(s, rp, k0: int, run, seg: _Segments, pe: PreparedEdges, overlap, edge):
     """Crossings of one block of (segment, row) pairs: ``(segments, t, left, right)`` or None.
 
     ``left`` / ``right`` flag which crossings each shifted line sees (None: all, no vertex on
     a line in this block). The length shared with collinear edges is added to ``overlap``.
     The block's vertices are compared flat, neighbour to neighbour; ``edge`` masks the pairs
-    that straddle two rows.
+    that straddle two rows. Only the few edges with an end point on its segment's line
+    (within eps) need both shifted lines; every other edge crosses both or neither.
     """
     width = pe.vx.shape[1]
-    rows = seg.table.take(s, axis=0)
-    # signed distance of each vertex to the segment's line, in units of eps: nx vy - ny vx - nc
-    c = pe.vy.take(r, axis=0)
-    c *= rows[:, 5:6]
-    w = pe.vx.take(r, axis=0)
-    w *= rows[:, 6:7]
-    c -= w
-    c -= rows[:, 7:8]
+    r = rp[k0 : k0 + len(s)]
+    rows, c = _line_distances(s, rp, k0, run, seg, pe)
     al = (c > 1.0).ravel()  # above the line; on-line vertices count as below
-    np.abs(c, out=w)
-    chunk_on = bool(w.min() <= 1.0)  # some vertex within eps of its segment's line
-    edge = edge[: len(al) - 1]
-    if chunk_on:
-        onf = (w <= 1.0).ravel()
-        ar = al | onf  # ... or as above
-        x_l = al[1:] != al[:-1]
-        x_r = ar[1:] != ar[:-1]
-        x = x_l | x_r
-        x &= edge
-        f = np.flatnonzero(x)
-        _add_overlap(onf, edge, s, r, rows, ends, width, overlap)
-    else:
-        x = al[1:] != al[:-1]
-        x &= edge
-        f = np.flatnonzero(x)
-    if len(f) == 0:
-        return None
+    w = np.abs(c, out=c).ravel()
+    on = np.flatnonzero(w <= 1.0)  # vertices within eps of their segment's line
+    x = al[1:] != al[:-1]
+    x &= edge[: len(x)]
+    near = None
+    if len(on):  # edges with an on-line end: handled apart, by _near_crossings
+        near = np.concatenate([on - 1, on])
+        near.sort()
+        keep = edge.take(near, mode="clip")  # the last vertex is no edge (clip: within edge)
+        keep[1:] &= near[1:] != near[:-1]  # each edge once
+        keep[0] &= near[0] >= 0
+        near = near[keep]
+        x[near] = False
+        both = on[:-1][on[1:] == on[:-1] + 1]  # edges lying on the line
+        _add_overlap(both[edge.take(both)], s, r, rows, pe, overlap)
+    f = np.flatnonzero(x)
     i = f // width  # f: flat index of the edge's first vertex in the (pairs, width) block
     gv = r.take(i) * width + (f - i * width)  # ... and in pe.vx
+    # every such edge has an end point at least eps on either side of the line
+    out = [s.take(i), _crossing(rows.take(i, axis=0), pe.ends.take(gv, axis=0))]
+    if near is not None and len(near):
+        sn, tn, left, right = _near_crossings(near, al, w, s, r, rows, pe)
+        if len(sn):
+            ones = np.ones(len(f), bool)
+            return (
+                np.concatenate([out[0], sn]),
+                np.concatenate([out[1], tn]),
+                np.concatenate([ones, left]),
+                np.concatenate([ones, right]),
+            )
+    return (out[0], out[1], None, None) if len(f) else None
+
+
+def _near_crossings(near, al, w, s, r, rows, pe: PreparedEdges):
+    """Crossings of the edges ``near`` (flat block indices) with an end point on the line:
+    ``(segments, t, left, right)``; an on-line vertex counts as below the line shifted to the
+    left, above the one shifted to the right, and gives its own parameter."""
+    width = pe.vx.shape[1]
+    oa = w.take(near) <= 1.0
+    ob = w.take(near + 1) <= 1.0
+    la = al.take(near)
+    lb = al.take(near + 1)
+    x_l = la != lb
+    x_r = (la | oa) != (lb | ob)
+    keep = np.flatnonzero(x_l | x_r)
+    near, oa, ob, x_l, x_r = near[keep], oa[keep], ob[keep], x_l[keep], x_r[keep]
+    i = near // width
+    gv = r.take(i) * width + (near - i * width)
     rc = rows.take(i, axis=0)
-    ec = ends.take(gv, axis=0)
-    if not chunk_on:  # every crossing edge has an end point at least eps on either side
-        return s.take(i), _crossing(rc, ec), None, None
+    ec = pe.ends.take(gv, axis=0)
     with np.errstate(divide="ignore", invalid="ignore"):  # an edge ending on the line
         t = _crossing(rc, ec)
-    # snap on-line vertices: use their own parameter
     ta, tb = _params(rc, ec)
-    t = np.where(onf.take(f), ta, np.where(onf.take(f + 1), tb, t))
-    return s.take(i), t, x_l.take(f), x_r.take(f)
+    t = np.where(oa, ta, np.where(ob, tb, t))  # snap on-line vertices: their own parameter
+    return s.take(i), t, x_l, x_r
 
 
 def _crossing(rows: np.ndarray, ends: np.ndarray) -> np.ndarray:
     """Parameter ``t`` where the lines of segments ``rows`` meet edges ``ends`` (rows of
-    :attr:`_Segments.table` and :func:`_edge_ends`): ``cross(a - p, e) / cross(d, e)``."""
+    :attr:`_Segments.table` and :attr:`PreparedEdges.ends`): ``cross(a - p, e) / cross(d, e)``."""
     ax = ends[:, 0] - rows[:, 0]
     ay = ends[:, 1] - rows[:, 1]
     ex, ey = ends[:, 4], ends[:, 5]
@@ -337,17 +374,17 @@ def _crossing(rows: np.ndarray, ends: np.ndarray) -> np.ndarray:
     return ax
 
 
-def _add_overlap(onf, edge, s, r, rows, ends, width, overlap) -> None:
-    """Add to ``overlap`` the length each segment shares with edges lying on its line."""
-    x = onf[1:] & onf[:-1]
-    x &= edge
-    col = np.flatnonzero(x)
+def _add_overlap(col, s, r, rows, pe: PreparedEdges, overlap) -> None:
+    """Add to ``overlap`` the length each segment shares with the edges ``col`` (flat block
+    indices) lying on its line."""
     if len(col):
+        width = pe.vx.shape[1]
         ic = col // width
         gv = r.take(ic) * width + (col - ic * width)  # vertex index in pe.vx
-        ta, tb = _params(rows.take(ic, axis=0), ends.take(gv, axis=0))
-        ov = np.clip(np.maximum(ta, tb), 0, 1) - np.clip(np.minimum(ta, tb), 0, 1)
-        overlap += np.bincount(s.take(ic), weights=ov, minlength=len(overlap))
+        ta, tb = _params(rows.take(ic, axis=0), pe.ends.take(gv, axis=0))
+        hi = np.minimum(np.maximum(np.maximum(ta, tb), 0.0), 1.0)
+        hi -= np.minimum(np.maximum(np.minimum(ta, tb), 0.0), 1.0)
+        overlap += np.bincount(s.take(ic), weights=hi, minlength=len(overlap))
 
 
 def _alternating_sum(

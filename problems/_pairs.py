@@ -66,7 +66,8 @@ class Legs:
             vel[~moving] = 0.0
             np.subtract(points[..., k], times * table[k], out=table[k + 2])
         self.m = m
-        self.vx, self.vy, self.ox, self.oy = table.reshape(4, b * m)
+        self.table = table.reshape(4, b * m)  # one take gathers all four
+        self.vx, self.vy, self.ox, self.oy = self.table
         self.key_a = times.view(np.uint64) << _ONE
         self.key_b = self.key_a | _ONE
 
@@ -100,10 +101,11 @@ def _merged(legs: Legs, ra: np.ndarray, rb: np.ndarray):
     key = np.empty((len(ra), 2 * m), dtype=np.uint64)
     legs.key_a.take(ra, axis=0, out=key[:, :m], mode="clip")
     legs.key_b.take(rb, axis=0, out=key[:, m:], mode="clip")
-    key.sort(axis=1, kind="stable")  # two sorted runs: a linear merge
+    key.sort(axis=1)  # equal keys are equal times of one robot: any sort gives these keys
     key = np.ascontiguousarray(key.T)
-    lb = (key & _ONE).view(np.int64)
-    np.cumsum(lb, axis=0, out=lb)  # b's breakpoints passed
+    # b's breakpoints passed: a cumulative sum of the low bits down the merged axis, as a
+    # product with a triangle of ones (small integers: exact)
+    lb = np.matmul(_triangle(2 * m), (key & _ONE).astype(np.float64)).astype(np.int64)
     key >>= _ONE
     # leg of each robot at each merged breakpoint (every trajectory starts at t = 0, so a has
     # passed one from the first merged breakpoint on, b from the second)
@@ -118,13 +120,14 @@ def _block_closest(
     legs: Legs, ra: np.ndarray, rb: np.ndarray, with_time: bool
 ) -> tuple[np.ndarray, np.ndarray | None]:
     tau, la, lb = _merged(legs, ra, rb)
+    at_a = legs.table.take(la, axis=1)  # vx, vy, ox, oy of a's leg at each merged breakpoint
+    at_b = legs.table.take(lb, axis=1)
     e = []  # difference a - b of the positions at the merged breakpoints, x then y
-    for vel, origin in ((legs.vx, legs.ox), (legs.vy, legs.oy)):
-        ek = vel.take(la)
-        ek -= vel.take(lb)
+    for k in (0, 1):
+        ek = np.subtract(at_a[k], at_b[k], out=at_a[k])
         ek *= tau
-        ek += origin.take(la)
-        ek -= origin.take(lb)
+        ek += at_a[k + 2]
+        ek -= at_b[k + 2]
         e.append(ek)
     (ex, ey), x0, y0 = e, e[0][:-1], e[1][:-1]
     ux = ex[1:] - x0
@@ -150,6 +153,14 @@ def _block_closest(
     cols = np.arange(len(ra))
     t0, t1 = tau[j, cols], tau[j + 1, cols]
     return d[j, cols], t0 + s[j, cols] * (t1 - t0)
+
+
+@functools.lru_cache(maxsize=16)
+def _triangle(n: int) -> np.ndarray:
+    """``(n, n)`` lower triangle of ones (diagonal included), cached and read-only."""
+    out = np.tril(np.ones((n, n)))
+    out.flags.writeable = False
+    return out
 
 
 @functools.lru_cache(maxsize=16)
