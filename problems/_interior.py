@@ -75,6 +75,7 @@ def _chunk_length(cols, pe: PreparedEdges, eps: float) -> np.ndarray:
     seg = _Segments(*cols, eps=eps)
     n_seg = len(seg.px)
     sg, gg = _candidate_pairs(seg, pe)
+    seg.lo_x = seg.hi_x = seg.lo_y = seg.hi_y = None  # boxes no longer needed
     if len(sg) == 0:
         return np.zeros(n_seg)
     n_groups = len(pe.bbox)
@@ -102,7 +103,7 @@ def _dense_pairs(seg: _Segments, box: np.ndarray) -> tuple[np.ndarray, np.ndarra
     hit &= seg.lo_y <= side[3]
     hit &= seg.hi_y >= side[1]
     hit &= seg.live
-    gg, sg = np.divmod(np.flatnonzero(hit), len(seg.lo_x))
+    gg, sg = np.nonzero(hit)
     return sg, gg
 
 
@@ -198,21 +199,28 @@ class _Segments:
             length = np.sqrt(dx * dx + dy * dy)
         self.dx, self.dy, self.length = dx, dy, length
         self.live = length > eps
+        dead = ~self.live
+        self.table = t = np.empty((len(px), 8))  # written in place: no column kept twice
+        for k, col in enumerate((px, py, dx, dy)):
+            t[:, k] = col
+        tmp = np.multiply(length, length)
         with np.errstate(divide="ignore"):
-            self.inv_dd = np.where(self.live, 1.0 / (length * length), 0.0)
-            scale = np.where(self.live, 1.0 / (length * eps), 0.0)
-        self.nx = self.dx * scale
-        self.ny = self.dy * scale
-        self.nc = self.nx * self.py
-        self.nc -= self.ny * self.px
-        cols = (self.px, self.py, self.dx, self.dy, self.inv_dd, self.nx, self.ny, self.nc)
-        self.table = np.empty((len(px), len(cols)))
-        for k, col in enumerate(cols):
-            self.table[:, k] = col
-        self.lo_x = np.minimum(px, qx) - eps
-        self.hi_x = np.maximum(px, qx) + eps
-        self.lo_y = np.minimum(py, qy) - eps
-        self.hi_y = np.maximum(py, qy) + eps
+            np.divide(1.0, tmp, out=t[:, 4])  # inv_dd
+            np.multiply(length, eps, out=tmp)
+            np.divide(1.0, tmp, out=tmp)  # 1 / (|d| eps)
+        t[dead, 4] = 0.0
+        tmp[dead] = 0.0
+        self.nx = np.multiply(dx, tmp, out=t[:, 5])
+        self.ny = np.multiply(dy, tmp, out=t[:, 6])
+        self.nc = np.multiply(self.nx, py, out=t[:, 7])
+        self.nc -= np.multiply(self.ny, px, out=tmp)
+        box = np.empty((4, len(px)))  # lo_x, hi_x, lo_y, hi_y (dropped once pairs are found)
+        for k, (a, b) in enumerate(((px, qx), (py, qy))):
+            np.minimum(a, b, out=box[2 * k])
+            box[2 * k] -= eps
+            np.maximum(a, b, out=box[2 * k + 1])
+            box[2 * k + 1] += eps
+        self.lo_x, self.hi_x, self.lo_y, self.hi_y = box
 
 
 def _params(rows: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -302,8 +310,9 @@ def _block_crossings(s, rp, k0: int, run, seg: _Segments, pe: PreparedEdges, ove
     r = rp[k0 : k0 + len(s)]
     rows, c = _line_distances(s, rp, k0, run, seg, pe)
     al = (c > 1.0).ravel()  # above the line; on-line vertices count as below
-    w = np.abs(c, out=c).ravel()
-    on = np.flatnonzero(w <= 1.0)  # vertices within eps of their segment's line
+    onm = (np.abs(c, out=c) <= 1.0).ravel()  # within eps of their segment's line
+    del c
+    on = np.flatnonzero(onm)
     x = al[1:] != al[:-1]
     x &= edge[: len(x)]
     near = None
@@ -323,7 +332,7 @@ def _block_crossings(s, rp, k0: int, run, seg: _Segments, pe: PreparedEdges, ove
     # every such edge has an end point at least eps on either side of the line
     out = [s.take(i), _crossing(rows.take(i, axis=0), pe.ends.take(gv, axis=0))]
     if near is not None and len(near):
-        sn, tn, left, right = _near_crossings(near, al, w, s, r, rows, pe)
+        sn, tn, left, right = _near_crossings(near, al, onm, s, r, rows, pe)
         if len(sn):
             ones = np.ones(len(f), bool)
             return (
@@ -335,13 +344,13 @@ def _block_crossings(s, rp, k0: int, run, seg: _Segments, pe: PreparedEdges, ove
     return (out[0], out[1], None, None) if len(f) else None
 
 
-def _near_crossings(near, al, w, s, r, rows, pe: PreparedEdges):
+def _near_crossings(near, al, onm, s, r, rows, pe: PreparedEdges):
     """Crossings of the edges ``near`` (flat block indices) with an end point on the line:
     ``(segments, t, left, right)``; an on-line vertex counts as below the line shifted to the
     left, above the one shifted to the right, and gives its own parameter."""
     width = pe.vx.shape[1]
-    oa = w.take(near) <= 1.0
-    ob = w.take(near + 1) <= 1.0
+    oa = onm.take(near)
+    ob = onm.take(near + 1)
     la = al.take(near)
     lb = al.take(near + 1)
     x_l = la != lb

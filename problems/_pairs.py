@@ -97,23 +97,24 @@ def pair_closest(
 def _merged(legs: Legs, ra: np.ndarray, rb: np.ndarray):
     """Merged breakpoint times ``tau`` and both robots' legs ``la``, ``lb`` at each, all
     ``(2M, len(ra))`` (column per pair: the reductions over the merged axis stay fast)."""
-    m = legs.m
-    key = np.empty((len(ra), 2 * m), dtype=np.uint64)
+    m, n = legs.m, len(ra)
+    key = np.empty((n, 2 * m), dtype=np.uint64)
     legs.key_a.take(ra, axis=0, out=key[:, :m], mode="clip")
     legs.key_b.take(rb, axis=0, out=key[:, m:], mode="clip")
     key.sort(axis=1)  # equal keys are equal times of one robot: any sort gives these keys
-    key = np.ascontiguousarray(key.T)
+    tau = np.ascontiguousarray(key.T)
     # b's breakpoints passed: a cumulative sum of the low bits down the merged axis, as a
-    # product with a triangle of ones (small integers: exact)
-    lb = np.matmul(_triangle(2 * m), (key & _ONE).astype(np.float64)).astype(np.int64)
-    key >>= _ONE
+    # product with a triangle of ones (small integers: exact, as are the leg numbers below)
+    low = np.bitwise_and(tau, _ONE, out=key.reshape(2 * m, n)).astype(np.float64)
+    passed = np.matmul(_triangle(2 * m), low)
+    tau >>= _ONE
     # leg of each robot at each merged breakpoint (every trajectory starts at t = 0, so a has
     # passed one from the first merged breakpoint on, b from the second)
-    la = (ra * m) + np.arange(2 * m)[:, None]
-    la -= lb
-    np.maximum(lb, 1, out=lb)
-    lb += rb * m - 1
-    return key.view(np.float64), la, lb
+    np.subtract(_steps(2 * m), passed, out=low)
+    low += ra * m
+    np.maximum(passed, 1.0, out=passed)
+    passed += rb * m - 1
+    return tau.view(np.float64), low.astype(np.intp), passed.astype(np.intp)
 
 
 def _block_closest(
@@ -121,21 +122,24 @@ def _block_closest(
 ) -> tuple[np.ndarray, np.ndarray | None]:
     tau, la, lb = _merged(legs, ra, rb)
     at_a = legs.table.take(la, axis=1)  # vx, vy, ox, oy of a's leg at each merged breakpoint
+    del la
     at_b = legs.table.take(lb, axis=1)
-    e = []  # difference a - b of the positions at the merged breakpoints, x then y
-    for k in (0, 1):
+    del lb
+    for k in (0, 1):  # difference a - b of the positions at the merged breakpoints, x then y
         ek = np.subtract(at_a[k], at_b[k], out=at_a[k])
         ek *= tau
         ek += at_a[k + 2]
         ek -= at_b[k + 2]
-        e.append(ek)
-    (ex, ey), x0, y0 = e, e[0][:-1], e[1][:-1]
-    ux = ex[1:] - x0
-    uy = ey[1:] - y0
-    uu = ux * ux
-    uu += uy * uy
-    s = x0 * ux
-    s += y0 * uy
+    # closest point to the origin on each merged interval; the free planes hold the temporaries
+    ex, ey = at_a[0], at_a[1]
+    x0, y0 = ex[:-1], ey[:-1]
+    ux = np.subtract(ex[1:], x0, out=at_b[0, :-1])
+    uy = np.subtract(ey[1:], y0, out=at_b[1, :-1])
+    uu = np.multiply(ux, ux, out=at_b[2, :-1])
+    tmp = np.multiply(uy, uy, out=at_b[3, :-1])
+    uu += tmp
+    s = np.multiply(x0, ux, out=at_a[2, :-1])
+    s += np.multiply(y0, uy, out=tmp)
     np.negative(s, out=s)
     np.maximum(uu, 1e-300, out=uu)  # uu == 0 only with s == 0
     s /= uu
@@ -153,6 +157,14 @@ def _block_closest(
     cols = np.arange(len(ra))
     t0, t1 = tau[j, cols], tau[j + 1, cols]
     return d[j, cols], t0 + s[j, cols] * (t1 - t0)
+
+
+@functools.lru_cache(maxsize=16)
+def _steps(n: int) -> np.ndarray:
+    """``[[0], [1], ..., [n - 1]]`` as floats, cached and read-only."""
+    out = np.arange(float(n))[:, None]
+    out.flags.writeable = False
+    return out
 
 
 @functools.lru_cache(maxsize=16)
