@@ -102,7 +102,7 @@ def _merged(legs: Legs, ra: np.ndarray, rb: np.ndarray):
     legs.key_a.take(ra, axis=0, out=key[:, :m], mode="clip")
     legs.key_b.take(rb, axis=0, out=key[:, m:], mode="clip")
     key.sort(axis=1)  # equal keys are equal times of one robot: any sort gives these keys
-    tau = np.ascontiguousarray(key.T)
+    tau = key.T.copy()  # a copy even for one pair: key is reused below
     # b's breakpoints passed: a cumulative sum of the low bits down the merged axis, as a
     # product with a triangle of ones (small integers: exact, as are the leg numbers below)
     low = np.bitwise_and(tau, _ONE, out=key.reshape(2 * m, n)).astype(np.float64)

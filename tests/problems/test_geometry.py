@@ -444,3 +444,17 @@ def test_timed_bad_input():
         min_sync_distance(paths, np.array([[[0.0, 2.0, 1.0]] * 2]))
     with pytest.raises(ValueError, match="min_separation"):
         separation_shortfall(paths, -1.0)
+
+
+def test_one_pair_alone_and_in_a_batch_give_the_same_closest_approach():
+    """The exact kernel on a single pair (a block of one column) agrees with the same pair
+    among others, distance and time."""
+    rng = np.random.default_rng(11)
+    x = rng.uniform(0, 5, (6, 3, 4, 2))
+    t, p = schedule(x, rng.uniform(0, 1, (6, 3)), rng.uniform(0, 1, (6, 3, 2)))
+    batch = close_pairs(p, 10.0, t)  # every pair
+    for n in range(6):
+        one = close_pairs(p[n : n + 1, :2], 10.0, t[n : n + 1, :2])  # one pair only
+        k = np.flatnonzero((batch.individual == n) & (batch.a == 0) & (batch.b == 1))[0]
+        assert one.distance[0] == batch.distance[k]
+        assert one.time[0] == batch.time[k]
