@@ -103,8 +103,9 @@ def _dense_pairs(seg: _Segments, box: np.ndarray) -> tuple[np.ndarray, np.ndarra
     hit &= seg.lo_y <= side[3]
     hit &= seg.hi_y >= side[1]
     hit &= seg.live
-    gg, sg = np.nonzero(hit)
-    return sg, gg
+    f = np.flatnonzero(hit)
+    gg = f // len(seg.lo_x)  # by a scalar: cheaper than divmod or a 2-D nonzero
+    return f - gg * len(seg.lo_x), gg
 
 
 def _line_meets_box(nx, ny, nc, x0, y0, x1, y1) -> np.ndarray:

@@ -222,6 +222,11 @@ def _close(paths, min_separation: float, times, with_time: bool) -> ClosePairs:
         raise ValueError(f"min_separation must be finite and >= 0, got {min_separation!r}")
     n_rob = np.shape(paths)[1] if np.ndim(paths) == 4 else 0
     t, x = _flat(paths, times)
+    return _close_flat(t, x, n_rob, sep, with_time)
+
+
+def _close_flat(t, x, n_rob: int, sep: float, with_time: bool) -> ClosePairs:
+    """:func:`_close` of checked flat trajectories ``t (N * R, M)``, ``x (N * R, M, 2)``."""
     ra, rb = candidate_pairs(t, x, max(n_rob, 1), sep) if sep > 0 else (np.zeros(0, int),) * 2
     if len(ra):
         d, tm = pair_closest(Legs(t, x), ra, rb, with_time)
@@ -262,8 +267,13 @@ def separation_shortfall(
     """
     n, n_rob = np.shape(paths)[:2] if np.ndim(paths) == 4 else (0, 0)
     pairs = _close(paths, min_separation, times, with_time=False)
+    return _shortfall(pairs, n, n_rob, float(min_separation))
+
+
+def _shortfall(pairs: ClosePairs, n: int, n_rob: int, sep: float) -> np.ndarray:
+    """:func:`separation_shortfall` ``(N, R)`` from the pairs closer than ``sep``."""
     out = np.zeros(n * n_rob)
-    gap = float(min_separation) - pairs.distance
+    gap = sep - pairs.distance
     base = pairs.individual * n_rob
     # one pass in the order of two np.add.at calls (a's, then b's): the same sums
     idx = np.concatenate([base + pairs.a, base + pairs.b])

@@ -37,7 +37,7 @@ from pymoo.core.problem import Problem
 
 from ._interior import interior_of
 from .arena import Arena
-from .geometry import interior_length, prepare_edges, separation_shortfall
+from .geometry import _close_flat, _shortfall, interior_length, prepare_edges, separation_shortfall
 from .objectives import OBJECTIVES
 from .objectives import _evaluate as _objective_values
 from .objectives import _Segments as _ObjectiveSegments
@@ -309,17 +309,30 @@ class MultiRobotPathProblem(Problem):
         return self._columns(inside, times, paths if points is None else points)
 
     def _columns(
-        self, inside: np.ndarray, times: np.ndarray | None, points: np.ndarray
+        self,
+        inside: np.ndarray,
+        times: np.ndarray | None,
+        points: np.ndarray,
+        checked: bool = False,
     ) -> np.ndarray:
-        """``G`` from the robots' interior lengths ``(N, R)`` and their trajectories."""
-        if points.shape[1] < 2:
+        """``G`` from the robots' interior lengths ``(N, R)`` and their trajectories
+        (``checked``: ``times`` and ``points`` come from :func:`_schedule` of finite paths)."""
+        n, n_rob = points.shape[:2]
+        if n_rob < 2:
             return inside
         sep = self.arena.min_separation
         if self.conflicts == "worst":
             short = _worst_pair(points, sep, times)
+        elif checked and times is not None and points.shape[2] > 1:
+            m = times.shape[2]
+            pairs = _close_flat(times.reshape(-1, m), points.reshape(-1, m, 2), n_rob, sep, False)
+            short = _shortfall(pairs, n, n_rob, sep)
         else:
             short = separation_shortfall(points, sep, times)
-        return np.column_stack([inside, short])
+        out = np.empty((n, n_rob + short.shape[1]))
+        out[:, :n_rob] = inside
+        out[:, n_rob:] = short
+        return out
 
     def _evaluate(self, x: np.ndarray, out: dict[str, Any], *args: Any, **kwargs: Any) -> None:
         paths = self.decode(x)
@@ -342,7 +355,7 @@ class MultiRobotPathProblem(Problem):
             scale,
             (sx.ravel(), sy.ravel(), length.ravel()),
         )
-        out["G"] = self._columns(inside.reshape(length.shape).sum(axis=2), times, points)
+        out["G"] = self._columns(inside.reshape(length.shape).sum(axis=2), times, points, True)
 
     # --- reference ----------------------------------------------------------------------------
     def reference_lengths(self) -> np.ndarray:
