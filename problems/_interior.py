@@ -48,13 +48,15 @@ def interior_length(p: np.ndarray, q: np.ndarray, edges: np.ndarray | PreparedEd
 
 
 def interior_of(px, py, qx, qy, edges, scale: float, steps=None) -> np.ndarray:
-    """:func:`interior_length` of checked segments given by coordinate arrays ``(n,)``.
+    """:func:`interior_length` of checked segments given by coordinate arrays of one shape
+    (any; the result is flat, ``(n,)`` in C order), views of the problem's polylines need no
+    copy.
 
     ``scale`` is their largest absolute coordinate; ``steps``, if given, their ``(dx, dy,
     length)`` (``q - p`` and ``sqrt(dx^2 + dy^2)``), as the problem shares them.
     """
     pe = edges if isinstance(edges, PreparedEdges) else prepare_edges(edges)
-    n_seg = len(px)
+    n_seg = np.size(px)
     if n_seg == 0 or pe.n_edges == 0:
         return np.zeros(n_seg)
     eps = RTOL * max(pe.scale, scale)
@@ -65,6 +67,7 @@ def interior_of(px, py, qx, qy, edges, scale: float, steps=None) -> np.ndarray:
     step = min(step, 1 << 16)  # chunk-local segment numbers fit in uint16 (see _pairs_length)
     if n_seg <= step:
         return _chunk_length(cols, pe, eps)
+    cols = [np.ravel(c) for c in cols]
     out = np.empty(n_seg)
     for s0 in range(0, n_seg, step):
         out[s0 : s0 + step] = _chunk_length([c[s0 : s0 + step] for c in cols], pe, eps)
@@ -73,7 +76,7 @@ def interior_of(px, py, qx, qy, edges, scale: float, steps=None) -> np.ndarray:
 
 def _chunk_length(cols, pe: PreparedEdges, eps: float) -> np.ndarray:
     seg = _Segments(*cols, eps=eps)
-    n_seg = len(seg.px)
+    n_seg = len(seg.length)
     sg, gg = _candidate_pairs(seg, pe)
     seg.lo_x = seg.hi_x = seg.lo_y = seg.hi_y = None  # boxes no longer needed
     if len(sg) == 0:
@@ -194,16 +197,24 @@ class _Segments:
     """
 
     def __init__(self, px, py, qx, qy, dx=None, dy=None, length=None, *, eps: float) -> None:
-        self.px, self.py = px, py
         if dx is None:
             dx, dy = qx - px, qy - py
             length = np.sqrt(dx * dx + dy * dy)
-        self.dx, self.dy, self.length = dx, dy, length
+        self.length = length = np.ravel(length)
         self.live = length > eps
         dead = ~self.live
-        self.table = t = np.empty((len(px), 8))  # written in place: no column kept twice
+        self.table = t = np.empty((len(length), 8))  # written in place: no column kept twice
         for k, col in enumerate((px, py, dx, dy)):
-            t[:, k] = col
+            t[:, k].reshape(np.shape(col))[...] = col  # splitting one axis: a view
+        box = np.empty((4, len(length)))  # lo_x, hi_x, lo_y, hi_y (dropped once pairs are found)
+        for k, (a, b) in enumerate(((px, qx), (py, qy))):
+            lo, hi = box[2 * k].reshape(np.shape(a)), box[2 * k + 1].reshape(np.shape(a))
+            np.minimum(a, b, out=lo)
+            lo -= eps
+            np.maximum(a, b, out=hi)
+            hi += eps
+        self.lo_x, self.hi_x, self.lo_y, self.hi_y = box
+        px, py, dx, dy = t[:, 0], t[:, 1], t[:, 2], t[:, 3]
         tmp = np.multiply(length, length)
         with np.errstate(divide="ignore"):
             np.divide(1.0, tmp, out=t[:, 4])  # inv_dd
@@ -215,13 +226,6 @@ class _Segments:
         self.ny = np.multiply(dy, tmp, out=t[:, 6])
         self.nc = np.multiply(self.nx, py, out=t[:, 7])
         self.nc -= np.multiply(self.ny, px, out=tmp)
-        box = np.empty((4, len(px)))  # lo_x, hi_x, lo_y, hi_y (dropped once pairs are found)
-        for k, (a, b) in enumerate(((px, qx), (py, qy))):
-            np.minimum(a, b, out=box[2 * k])
-            box[2 * k] -= eps
-            np.maximum(a, b, out=box[2 * k + 1])
-            box[2 * k + 1] += eps
-        self.lo_x, self.hi_x, self.lo_y, self.hi_y = box
 
 
 def _params(rows: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -347,13 +347,13 @@ class MultiRobotPathProblem(Problem):
         seg = _ObjectiveSegments(paths, arrival_times(times), (sx, sy, length, scale))
         out["F"] = _objective_values(seg, self.objectives)
         inside = interior_of(
-            paths[:, :, :-1, 0].ravel(),
-            paths[:, :, :-1, 1].ravel(),
-            paths[:, :, 1:, 0].ravel(),
-            paths[:, :, 1:, 1].ravel(),
+            paths[:, :, :-1, 0],
+            paths[:, :, :-1, 1],
+            paths[:, :, 1:, 0],
+            paths[:, :, 1:, 1],
             self._edges,
             scale,
-            (sx.ravel(), sy.ravel(), length.ravel()),
+            (sx, sy, length),
         )
         out["G"] = self._columns(inside.reshape(length.shape).sum(axis=2), times, points, True)
 
