@@ -243,12 +243,13 @@ def _pairs_length(
     """Fraction of each segment inside the region, from its (segment, row) pairs (ordered by
     row)."""
     width = pe.vx.shape[1]
-    per = max(1, BLOCK // width)
+    most = max(1, BLOCK // width)
+    edge = _edge_mask(most, width)
+    per = _even_blocks(len(sp), most)
     found: list[tuple] = []  # per block: segments, parameters, left / right flags (or None)
     overlap = np.zeros(n_seg)
     run = np.zeros(len(pe.vx) + 1, np.intp)  # the pairs of row j are run[j]:run[j + 1]
     np.cumsum(np.bincount(rp, minlength=len(pe.vx)), out=run[1:])
-    edge = _edge_mask(per, width)
     for k0 in range(0, len(sp), per):
         block = _block_crossings(sp[k0 : k0 + per], rp, k0, run, seg, pe, overlap, edge)
         if block is not None:
@@ -274,6 +275,12 @@ def _pairs_length(
         f = np.concatenate([np.ones(len(b[1]), bool) if b[k] is None else b[k] for b in found])
         total += _alternating_sum(s, c, f.take(order), n_seg, even)
     return np.maximum(total, 0.0) * 0.5
+
+
+def _even_blocks(n: int, most: int) -> int:
+    """Block length for ``n`` items in as few blocks of at most ``most`` as possible, all about
+    equal (the same number of blocks, smaller temporaries)."""
+    return -(-n // max(1, -(-n // most)))
 
 
 @functools.lru_cache(maxsize=8)

@@ -84,7 +84,8 @@ def pair_closest(
     """
     d = np.empty(len(ra))
     t = np.empty(len(ra)) if with_time else None
-    per = max(1, _DBLOCK // (2 * legs.m))
+    most = max(1, _DBLOCK // (2 * legs.m))
+    per = -(-len(ra) // max(1, -(-len(ra) // most)))  # as few blocks, of equal length
     for r0 in range(0, len(ra), per):  # blocks of pairs: cache-sized temporaries
         sl = slice(r0, r0 + per)
         dd, tt = _block_closest(legs, ra[sl], rb[sl], with_time)
