@@ -336,15 +336,13 @@ def _block_crossings(s, rp, k0: int, run, seg: _Segments, pe: PreparedEdges, ove
         keep[0] &= near[0] >= 0
         near = near[keep]
         x[near] = False
-        both = on[:-1][on[1:] == on[:-1] + 1]  # edges lying on the line
-        _add_overlap(both[edge.take(both)], s, r, rows, pe, overlap)
     f = np.flatnonzero(x)
     i = f // width  # f: flat index of the edge's first vertex in the (pairs, width) block
     gv = r.take(i) * width + (f - i * width)  # ... and in pe.vx
     # every such edge has an end point at least eps on either side of the line
     out = [s.take(i), _crossing(rows.take(i, axis=0), pe.ends.take(gv, axis=0))]
     if near is not None and len(near):
-        sn, tn, left, right = _near_crossings(near, al, onm, s, r, rows, pe)
+        sn, tn, left, right = _near_crossings(near, al, onm, s, r, rows, pe, overlap)
         if len(sn):
             ones = np.ones(len(f), bool)
             return (
@@ -356,28 +354,35 @@ def _block_crossings(s, rp, k0: int, run, seg: _Segments, pe: PreparedEdges, ove
     return (out[0], out[1], None, None) if len(f) else None
 
 
-def _near_crossings(near, al, onm, s, r, rows, pe: PreparedEdges):
+def _near_crossings(near, al, onm, s, r, rows, pe: PreparedEdges, overlap):
     """Crossings of the edges ``near`` (flat block indices) with an end point on the line:
     ``(segments, t, left, right)``; an on-line vertex counts as below the line shifted to the
-    left, above the one shifted to the right, and gives its own parameter."""
+    left, above the one shifted to the right, and gives its own parameter. The length each
+    segment shares with the edges lying on its line (both ends on it) is added to ``overlap``.
+    """
     width = pe.vx.shape[1]
     oa = onm.take(near)
     ob = onm.take(near + 1)
     la = al.take(near)
     lb = al.take(near + 1)
-    x_l = la != lb
-    x_r = (la | oa) != (lb | ob)
-    keep = np.flatnonzero(x_l | x_r)
-    near, oa, ob, x_l, x_r = near[keep], oa[keep], ob[keep], x_l[keep], x_r[keep]
     i = near // width
     gv = r.take(i) * width + (near - i * width)
     rc = rows.take(i, axis=0)
     ec = pe.ends.take(gv, axis=0)
+    ta, tb = _params(rc, ec)
+    lying = np.flatnonzero(oa & ob)
+    if len(lying):
+        ta_l, tb_l = ta.take(lying), tb.take(lying)
+        hi = np.minimum(np.maximum(np.maximum(ta_l, tb_l), 0.0), 1.0)
+        hi -= np.minimum(np.maximum(np.minimum(ta_l, tb_l), 0.0), 1.0)
+        overlap += np.bincount(s.take(i.take(lying)), weights=hi, minlength=len(overlap))
     with np.errstate(divide="ignore", invalid="ignore"):  # an edge ending on the line
         t = _crossing(rc, ec)
-    ta, tb = _params(rc, ec)
     t = np.where(oa, ta, np.where(ob, tb, t))  # snap on-line vertices: their own parameter
-    return s.take(i), t, x_l, x_r
+    x_l = la != lb
+    x_r = (la | oa) != (lb | ob)
+    keep = np.flatnonzero(x_l | x_r)
+    return s.take(i.take(keep)), t.take(keep), x_l.take(keep), x_r.take(keep)
 
 
 def _crossing(rows: np.ndarray, ends: np.ndarray) -> np.ndarray:
@@ -393,19 +398,6 @@ def _crossing(rows: np.ndarray, ends: np.ndarray) -> np.ndarray:
     den -= rows[:, 3] * ex
     ax /= den
     return ax
-
-
-def _add_overlap(col, s, r, rows, pe: PreparedEdges, overlap) -> None:
-    """Add to ``overlap`` the length each segment shares with the edges ``col`` (flat block
-    indices) lying on its line."""
-    if len(col):
-        width = pe.vx.shape[1]
-        ic = col // width
-        gv = r.take(ic) * width + (col - ic * width)  # vertex index in pe.vx
-        ta, tb = _params(rows.take(ic, axis=0), pe.ends.take(gv, axis=0))
-        hi = np.minimum(np.maximum(np.maximum(ta, tb), 0.0), 1.0)
-        hi -= np.minimum(np.maximum(np.minimum(ta, tb), 0.0), 1.0)
-        overlap += np.bincount(s.take(ic), weights=hi, minlength=len(overlap))
 
 
 def _alternating_sum(

@@ -55,16 +55,19 @@ class Legs:
     def __init__(self, times: np.ndarray, points: np.ndarray) -> None:
         b, m = times.shape
         times = times + 0.0  # no -0.0: the bit patterns of the keys must sort like the values
-        dt = np.diff(times, axis=1)
-        moving = dt > 0
-        step = np.where(moving, dt, 1.0)  # velocity 0 on legs of zero duration
-        table = np.zeros((4, b, m))  # vx, vy, ox, oy
+        dt = np.subtract(times[:, 1:], times[:, :-1])
+        still = dt <= 0
+        dt[still] = 1.0  # velocity 0 on legs of zero duration
+        table = np.empty((4, b, m))  # vx, vy, ox, oy
+        table[:2, :, -1] = 0.0  # the wait at the last point
         for k in (0, 1):
             vel = table[k, :, :-1]
             # seg / dt, not seg * (1 / dt): a wait of subnormal duration has 1 / dt = inf
-            np.divide(np.diff(points[..., k], axis=1), step, out=vel)
-            vel[~moving] = 0.0
-            np.subtract(points[..., k], times * table[k], out=table[k + 2])
+            np.subtract(points[:, 1:, k], points[:, :-1, k], out=vel)
+            vel /= dt
+            vel[still] = 0.0
+            np.multiply(times, table[k], out=table[k + 2])
+            np.subtract(points[..., k], table[k + 2], out=table[k + 2])
         self.m = m
         self.table = table.reshape(4, b * m)  # one take gathers all four
         self.vx, self.vy, self.ox, self.oy = self.table
