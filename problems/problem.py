@@ -354,8 +354,10 @@ class MultiRobotPathProblem(Problem):
             self._edges,
             scale,
             (sx, sy, length),
-        )
-        out["G"] = self._columns(inside.reshape(length.shape).sum(axis=2), times, points, True)
+        ).reshape(length.shape)
+        inside = inside.sum(axis=2)
+        del seg, sx, sy, length  # not needed by the pair kernel: less memory at its peak
+        out["G"] = self._columns(inside, times, points, True)
 
     # --- reference ----------------------------------------------------------------------------
     def reference_lengths(self) -> np.ndarray:
