@@ -361,10 +361,11 @@ def _near_crossings(near, al, onm, s, r, rows, pe: PreparedEdges, overlap):
     segment shares with the edges lying on its line (both ends on it) is added to ``overlap``.
     """
     width = pe.vx.shape[1]
+    nb = near + 1
     oa = onm.take(near)
-    ob = onm.take(near + 1)
+    ob = onm.take(nb)
     la = al.take(near)
-    lb = al.take(near + 1)
+    lb = al.take(nb)
     i = near // width
     gv = r.take(i) * width + (near - i * width)
     rc = rows.take(i, axis=0)
@@ -376,9 +377,7 @@ def _near_crossings(near, al, onm, s, r, rows, pe: PreparedEdges, overlap):
         hi = np.minimum(np.maximum(np.maximum(ta_l, tb_l), 0.0), 1.0)
         hi -= np.minimum(np.maximum(np.minimum(ta_l, tb_l), 0.0), 1.0)
         overlap += np.bincount(s.take(i.take(lying)), weights=hi, minlength=len(overlap))
-    with np.errstate(divide="ignore", invalid="ignore"):  # an edge ending on the line
-        t = _crossing(rc, ec)
-    t = np.where(oa, ta, np.where(ob, tb, t))  # snap on-line vertices: their own parameter
+    t = np.where(oa, ta, tb)  # snapped: an on-line end point gives its own parameter
     x_l = la != lb
     x_r = (la | oa) != (lb | ob)
     keep = np.flatnonzero(x_l | x_r)
