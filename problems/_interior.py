@@ -8,6 +8,7 @@ sum.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 
 import numpy as np
@@ -216,12 +217,14 @@ class _Segments:
         self.lo_x, self.hi_x, self.lo_y, self.hi_y = box
         px, py, dx, dy = t[:, 0], t[:, 1], t[:, 2], t[:, 3]
         tmp = np.multiply(length, length)
-        with np.errstate(divide="ignore"):
+        any_dead = bool(dead.any())  # zero-length segments: a division by zero, masked below
+        with np.errstate(divide="ignore") if any_dead else contextlib.nullcontext():
             np.divide(1.0, tmp, out=t[:, 4])  # inv_dd
             np.multiply(length, eps, out=tmp)
             np.divide(1.0, tmp, out=tmp)  # 1 / (|d| eps)
-        t[dead, 4] = 0.0
-        tmp[dead] = 0.0
+        if any_dead:
+            t[dead, 4] = 0.0
+            tmp[dead] = 0.0
         self.nx = np.multiply(dx, tmp, out=t[:, 5])
         self.ny = np.multiply(dy, tmp, out=t[:, 6])
         self.nc = np.multiply(self.nx, py, out=t[:, 7])

@@ -57,7 +57,9 @@ class Legs:
         times = times + 0.0  # no -0.0: the bit patterns of the keys must sort like the values
         dt = np.subtract(times[:, 1:], times[:, :-1])
         still = dt <= 0
-        dt[still] = 1.0  # velocity 0 on legs of zero duration
+        any_still = bool(still.any())
+        if any_still:
+            dt[still] = 1.0  # velocity 0 on legs of zero duration
         table = np.empty((4, b, m))  # vx, vy, ox, oy
         table[:2, :, -1] = 0.0  # the wait at the last point
         for k in (0, 1):
@@ -65,7 +67,8 @@ class Legs:
             # seg / dt, not seg * (1 / dt): a wait of subnormal duration has 1 / dt = inf
             np.subtract(points[:, 1:, k], points[:, :-1, k], out=vel)
             vel /= dt
-            vel[still] = 0.0
+            if any_still:
+                vel[still] = 0.0
             np.multiply(times, table[k], out=table[k + 2])
             np.subtract(points[..., k], table[k + 2], out=table[k + 2])
         self.m = m
