@@ -26,6 +26,9 @@ BLOCK = 1 << 15
 SEGMENTS = 8192
 #: Up to this many (segment, ring) box tests per chunk are done densely; beyond, by sorting.
 DENSE_PAIRS = 1 << 18
+#: A block of the crossing pass spanning fewer rows of edges takes one matrix product per row;
+#: one spanning more gathers the rows (a product per row would cost more calls than it saves).
+PRODUCT_ROWS = 16
 
 
 def _as_segments(p: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
@@ -90,12 +93,20 @@ def _chunk_length(cols, pe: PreparedEdges, eps: float) -> np.ndarray:
         count = np.bincount(pe.row_group, minlength=n_groups).take(gg)
         rp = np.repeat(first.take(gg) - np.cumsum(count) + count, count) + np.arange(count.sum())
         sp = np.repeat(sg, count)
-        by_row = np.argsort(rp, kind="stable")  # (group, segment, row) -> (row, segment)
+        by_row = _stable_order(rp, len(pe.vx))  # (group, segment, row) -> (row, segment)
         sp, rp = sp.take(by_row), rp.take(by_row)
     out = _pairs_length(sp, rp, seg, pe, n_seg)
     out *= seg.length
     out[out <= eps] = 0.0
     return out
+
+
+def _stable_order(key: np.ndarray, bound: int) -> np.ndarray:
+    """``np.argsort(key, kind="stable")`` of integers in ``[0, bound)``, by a radix sort when
+    they fit in 16 bits."""
+    if bound <= 1 << 16:
+        key = key.astype(np.uint16)
+    return np.argsort(key, kind="stable")
 
 
 def _dense_pairs(seg: _Segments, box: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -175,7 +186,7 @@ def _candidate_pairs(seg: _Segments, pe: PreparedEdges) -> tuple[np.ndarray, np.
         sg, gg = _dense_pairs(seg, box)
     else:
         sg, gg = _box_pairs(seg, box)  # by segment
-        by_group = np.argsort(gg, kind="stable")
+        by_group = _stable_order(gg, len(box))
         sg, gg = sg.take(by_group), gg.take(by_group)
     corners = box.take(gg, axis=0).T
     keep = _line_meets_box(seg.nx.take(sg), seg.ny.take(sg), seg.nc.take(sg), *corners)
@@ -300,11 +311,21 @@ def _edge_mask(n_pairs: int, width: int) -> np.ndarray:
 def _line_distances(s, rp, k0: int, run, seg: _Segments, pe: PreparedEdges):
     """Rows of :attr:`_Segments.table` of the block's pairs ``(s, rp[k0:k0 + len(s)])`` and the
     signed distance ``nx vy - ny vx - nc`` of every vertex of each pair's row to the segment's
-    line, in units of eps: ``(n_pairs, width)``, one matrix product per row."""
+    line, in units of eps: ``(n_pairs, width)``, one matrix product per row (or, when the
+    block spans more than :data:`PRODUCT_ROWS` rows, the rows gathered)."""
     rows = seg.table.take(s, axis=0)
+    k1 = k0 + len(s)
+    if int(rp[k1 - 1]) - int(rp[k0]) >= PRODUCT_ROWS:  # many rows, few pairs each
+        r = rp[k0:k1]
+        c = pe.vy.take(r, axis=0)
+        c *= rows[:, 5:6]
+        w = pe.vx.take(r, axis=0)
+        w *= rows[:, 6:7]
+        c -= w
+        c -= rows[:, 7:8]
+        return rows, c
     coef = rows[:, 5:8]  # nx, ny, nc
     c = np.empty((len(s), pe.vx.shape[1]))
-    k1 = k0 + len(s)
     for j in range(int(rp[k0]), int(rp[k1 - 1]) + 1):
         a, b = max(int(run[j]), k0) - k0, min(int(run[j + 1]), k1) - k0
         if b > a:
