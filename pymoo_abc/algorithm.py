@@ -29,6 +29,12 @@ constraint violation, a fine-tuned plan). Its candidates are therefore also muta
 default), whose steps are scaled by the bounds instead and so do not vanish; the mutated
 candidate is judged like any other.
 
+A move *vanishes* when it changed no variable by ``min_step`` of its range (by default, beyond
+300 variables only, 1 %): its candidate is then recombined with its guide, each variable taken
+from the guide with probability ``guide_crossover``, and mutated by ``vanish_mutation``
+(:mod:`pymoo_abc.recombination`), which gathers into one candidate what different sources
+improved and takes steps that do not shrink with the colony.
+
 With ``waggle=True`` a source remembers the direction of its last successful step (the sign of
 each moved dimension, ``waggle_sign``) and its next bees, employed or onlooker, repeat that
 sign pattern (:func:`~pymoo_abc.search.waggle_move`) instead of their drawn move; a failed
@@ -70,9 +76,16 @@ from pymoo_abc.archive import ParetoArchive, empty_front
 from pymoo_abc.budget import max_evaluations
 from pymoo_abc.diversity import guide_probabilities, isolation
 from pymoo_abc.fitness import pareto_fitness, roulette, weighted_fitness
-from pymoo_abc.mutation import DEFAULT_MUTATIONS, check_mutations, mutate_rows
+from pymoo_abc.mutation import (
+    DEFAULT_MUTATIONS,
+    FINE_MUTATION,
+    check_mutations,
+    mutate_array,
+    mutate_rows,
+)
 from pymoo_abc.output import AMOABCOutput
 from pymoo_abc.phi import PhiRule, get_phi
+from pymoo_abc.recombination import auto_min_step, recombine, vanishing_rows
 from pymoo_abc.search import (
     REPAIRS,
     auto_dim_rate,
@@ -173,6 +186,22 @@ def _check_dim_rate(dim_rate: Any) -> float | str:
     return check_number("dim_rate", dim_rate, 0, 1)
 
 
+def _check_min_step(min_step: Any) -> float | str:
+    if isinstance(min_step, str):
+        if min_step != "auto":
+            raise ValueError(
+                f"min_step must be a finite number >= 0 and <= 1 or 'auto', got {min_step!r}"
+            )
+        return min_step
+    return check_number("min_step", min_step, 0, 1)
+
+
+def _check_vanish_mutation(mutation: Any) -> Mutation | None:
+    if mutation is not None and not isinstance(mutation, Mutation):
+        raise ValueError(f"vanish_mutation must be a pymoo Mutation or None, got {mutation!r}")
+    return mutation
+
+
 def _check_sampling(sampling: Any) -> Sampling | Population | np.ndarray:
     if not isinstance(sampling, (Sampling, Population, np.ndarray)):
         raise ValueError(
@@ -255,6 +284,20 @@ class AMOABC(Algorithm):
     mutate_after : int
         Failures in a row from which a source's candidates are mutated (0: every candidate).
         Default 5 (:ref:`measured <defaults-mutation>`).
+    min_step : float or "auto"
+        A move that changed no variable by this share of its range *vanishes*: its candidate
+        is recombined with its guide and mutated instead (:mod:`pymoo_abc.recombination`;
+        0: never). Default ``"auto"`` (``min_step_``): 0.01 beyond 300 variables, where it
+        won the warehouse swaps (and cost ``warehouse_cross50``), and 0 up to 300, where it
+        cost DTLZ2 and ``crossing10`` (:ref:`measured <defaults-min-step>`).
+    guide_crossover : float
+        Probability that a vanishing candidate takes each variable from its guide. Default
+        0.8; 0.5 gained less on ``warehouse_swap100`` and 0 nothing
+        (:ref:`measured <defaults-min-step>`).
+    vanish_mutation : Mutation or None
+        Applied to the recombined candidates (``None``: none). Default
+        :data:`~pymoo_abc.mutation.FINE_MUTATION`, ``PM(prob=1.0, eta=20)``; with the coarse
+        steps as well, ``warehouse_swap100`` gained less.
     waggle : bool
         The paper's waggle-dance memory (Section 5, "keep this direction as long as the
         fitness increased"): a source whose last move succeeded makes its next move (employed
@@ -290,6 +333,9 @@ class AMOABC(Algorithm):
         segment_guidance: float = 3.0,
         mutation: Mutation | Sequence[Mutation] | None = DEFAULT_MUTATIONS,
         mutate_after: int = 5,
+        min_step: float | str = "auto",
+        guide_crossover: float = 0.8,
+        vanish_mutation: Mutation | None = FINE_MUTATION,
         waggle: bool = False,
         output: Output = AMOABC_OUTPUT,
         **kwargs: Any,
@@ -321,6 +367,10 @@ class AMOABC(Algorithm):
         self.segment_guidance = check_number("segment_guidance", segment_guidance, low=0)
         self.mutation = check_mutations(mutation)
         self.mutate_after = check_int("mutate_after", mutate_after, low=0)
+        self.min_step = _check_min_step(min_step)
+        self.min_step_ = math.nan if isinstance(self.min_step, str) else self.min_step
+        self.guide_crossover = check_number("guide_crossover", guide_crossover, 0, 1)
+        self.vanish_mutation = _check_vanish_mutation(vanish_mutation)
         self.waggle = check_bool("waggle", waggle)
         self.sampling = _check_sampling(sampling)
         self.initialization = Initialization(sampling)
@@ -356,6 +406,7 @@ class AMOABC(Algorithm):
             INITIAL_PER_SOURCE * self.n_sources if self.n_initial is None else self.n_initial
         )
         self.dim_rate_ = auto_dim_rate(problem.n_var) if self.dim_rate == "auto" else self.dim_rate
+        self.min_step_ = auto_min_step(problem.n_var) if self.min_step == "auto" else self.min_step
         self._max_evals = max_evaluations(self.termination)
         self.phi.setup(self)
 
@@ -552,6 +603,8 @@ class AMOABC(Algorithm):
         if self.waggle_sign is not None:
             V = self._waggle_moves(V, parents, partner, phi, guide, psi)
         V = repair_bounds(V, X, self.xl, self.xu, self.repair, rng)
+        if self.min_step_ > 0 and guide is not None:
+            V = self._recombine_vanishing(V, X, guide)
         if self.mutation:
             V = self._mutate(V, parents)
         return V
@@ -566,6 +619,21 @@ class AMOABC(Algorithm):
             return V
         V = V.copy()
         V[rows] = mutate_rows(self.mutation, self.problem, V[rows], self.random_state)
+        return V
+
+    def _recombine_vanishing(self, V: np.ndarray, X: np.ndarray, guide: np.ndarray) -> np.ndarray:
+        """Recombine with their guides, then mutate, the rows of ``V`` whose move vanished.
+
+        Draws no random number while no move vanishes.
+        """
+        rows = vanishing_rows(V, X, self.xl, self.xu, self.min_step_)
+        if len(rows) == 0:
+            return V
+        rng = self.random_state
+        V = V.copy()
+        V[rows] = recombine(V[rows], guide[rows], self.guide_crossover, rng)
+        if self.vanish_mutation is not None:
+            V[rows] = mutate_array(self.vanish_mutation, self.problem, V[rows], rng)
         return V
 
     def _segment_moves(self, V, X, partner, guide) -> np.ndarray:

@@ -1,14 +1,15 @@
-"""AMOABC's ``mutation`` / ``mutate_after`` variants side by side (docs/defaults.rst).
+"""AMOABC's option variants side by side (the mutation and recombination tables of the docs).
 
 A maintenance script: from the repository root, run
 
-    python docs/scripts/mutation_bench.py --seeds 11 --problems zdt1 zdt3 zdt4 dtlz2 dtlz4 tnk
+    python docs/scripts/variant_bench.py --seeds 11 --problems zdt1 zdt3 zdt4 dtlz2 dtlz4 tnk
 
-(``--n-eval`` defaults to 10,000; ``--variants`` picks among :data:`VARIANTS`). Every run is
-judged as ``pymoo-abc bench`` judges it: the normalised HV on suite problems, the raw HV against
-the bench's reference point on arenas, which start from their prioritized plan. It prints one
-line per problem: the median HV of each variant and the two-sided Wilcoxon rank-sum test
-against ``none`` (``+``/``-`` significantly higher/lower at 5 %, ``=`` not).
+(``--n-eval`` defaults to 10,000; ``--variants`` picks among :data:`VARIANTS`, ``--baseline``
+the one the others are tested against, default ``none``). Every run is judged as ``pymoo-abc
+bench`` judges it: the normalised HV on suite problems, the raw HV against the bench's
+reference point on arenas, which start from their prioritized plan. It prints one line per
+problem: the median HV of the baseline, then of each variant with the two-sided Wilcoxon
+rank-sum test against the baseline (``+``/``-`` significantly higher/lower at 5 %, ``=`` not).
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pymoo_abc.cli.parser import int_between
 from pymoo_abc.cli.registry import known_problems
 from pymoo_abc.mutation import COARSE_MUTATION, FINE_MUTATION
+from pymoo_abc.recombination import AUTO_MIN_STEP
 
 #: argparse type of the counts: an integer >= 1
 POSITIVE = int_between(1)
@@ -33,6 +35,14 @@ VARIANTS = {
     "after3": {"mutate_after": 3},
     "after10": {"mutate_after": 10},
     "always": {"mutate_after": 0},
+    # the recombination of vanishing moves (min_step)
+    "nostep": {"min_step": 0},
+    "step01": {"min_step": AUTO_MIN_STEP},
+    "step02": {"min_step": 0.02},
+    "cross05": {"min_step": AUTO_MIN_STEP, "guide_crossover": 0.5},
+    "cross0": {"min_step": AUTO_MIN_STEP, "guide_crossover": 0.0},
+    "nomut": {"min_step": AUTO_MIN_STEP, "vanish_mutation": None},
+    "coarsemut": {"min_step": AUTO_MIN_STEP, "vanish_mutation": COARSE_MUTATION},
 }
 
 
@@ -60,6 +70,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--problems", nargs="+", default=["zdt1", "zdt3", "zdt4", "dtlz2"])
     parser.add_argument("--variants", nargs="+", choices=VARIANTS, default=["none", "default"])
+    parser.add_argument("--baseline", choices=VARIANTS, default="none")
     parser.add_argument("--seeds", type=POSITIVE, default=11)
     parser.add_argument("--n-eval", type=POSITIVE, default=10000)
     parser.add_argument("--workers", type=POSITIVE, default=2)
@@ -67,14 +78,14 @@ def main() -> None:
     unknown = [p for p in args.problems if p not in known_problems()]
     if unknown:
         parser.error(f"unknown problem(s): {', '.join(unknown)} (see pymoo-abc list)")
-    variants = list(dict.fromkeys(["none", *args.variants]))
+    variants = list(dict.fromkeys([args.baseline, *args.variants]))
     seeds = range(1, args.seeds + 1)
     jobs = [(p, v, s, args.n_eval) for p in args.problems for v in variants for s in seeds]
     with ProcessPoolExecutor(args.workers) as pool:
         hv = dict(zip(jobs, pool.map(run, jobs), strict=True))
     print("problem".ljust(18) + "".join(v.rjust(22) for v in variants))
     for p in args.problems:
-        base = [hv[p, "none", s, args.n_eval] for s in seeds]
+        base = [hv[p, args.baseline, s, args.n_eval] for s in seeds]
         line = f"{p:18s}{statistics.median(base):22.4f}"
         for v in variants[1:]:
             vals = [hv[p, v, s, args.n_eval] for s in seeds]

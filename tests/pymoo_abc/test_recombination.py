@@ -1,0 +1,153 @@
+"""The recombination of vanishing moves (``min_step``, ``guide_crossover``, ``vanish_mutation``)."""
+
+import numpy as np
+import pytest
+from pymoo.core.mutation import Mutation
+from pymoo.optimize import minimize
+from pymoo.problems import get_problem
+
+from pymoo_abc import AMOABC
+from pymoo_abc.mutation import FINE_MUTATION
+from pymoo_abc.recombination import AUTO_MIN_STEP, auto_min_step, recombine, vanishing_rows
+
+
+def wide_zdt1():
+    return get_problem("zdt1", n_var=150)
+
+
+class Identity(Mutation):
+    """Records what it is given and changes nothing."""
+
+    def __init__(self):
+        super().__init__(prob=1.0)
+        self.calls = []
+
+    def _do(self, problem, X, *args, random_state=None, **kwargs):
+        self.calls.append(X.copy())
+        return X
+
+
+def asks(problem, n_eval=4000, seed=1, **kw):
+    """Run by ask/tell; yield (phase, parents' X, archive X, asked X) after each ask."""
+    algo = AMOABC(mutation=None, **kw)
+    algo.setup(problem, termination=("n_eval", n_eval), seed=seed)
+    first = True
+    while algo.has_next():
+        pop = algo.ask()
+        if not first:
+            yield (algo.phase, algo._X[algo._parents].copy(), algo.pareto_archive.X.copy(),
+                   pop.get("X").copy())
+        first = False
+        algo.evaluator.eval(problem, pop)
+        algo.tell(infills=pop)
+
+
+# ---------------------------------------------------------------- functions
+
+
+def test_auto_min_step_is_off_up_to_300_variables():
+    assert auto_min_step(1) == auto_min_step(300) == 0.0
+    assert auto_min_step(301) == auto_min_step(5000) == AUTO_MIN_STEP == 0.01
+    with pytest.raises(ValueError, match="n_var: expected a positive integer, got 0"):
+        auto_min_step(0)
+
+
+def test_vanishing_rows_measure_each_step_against_its_own_range():
+    X = np.zeros((4, 3))
+    xl, xu = np.zeros(3), np.array([1.0, 100.0, 0.0])  # the last variable is fixed
+    V = np.array([
+        [0.0, 0.5, 0.0],   # 0.5 of a range of 100: vanishes
+        [0.0, 1.0, 0.0],   # exactly 1 %: moved
+        [0.02, 0.0, 0.0],  # 2 % of a range of 1: moved
+        [0.0, 0.0, 0.0],   # did not move at all
+    ])
+    assert vanishing_rows(V, X, xl, xu, 0.01).tolist() == [0, 3]
+    assert vanishing_rows(V, X, xl, xu, 0.0).tolist() == [3]
+
+
+def test_recombine_takes_each_entry_from_the_guide_or_the_candidate():
+    rng = np.random.default_rng(0)
+    V, G = rng.random((50, 40)), rng.random((50, 40)) + 2.0
+    assert np.array_equal(recombine(V, G, 0.0, rng), V)
+    assert np.array_equal(recombine(V, G, 1.0, rng), G)
+    out = recombine(V, G, 0.8, np.random.default_rng(1))
+    assert np.all((out == V) | (out == G))
+    assert 0.75 < np.mean(out == G) < 0.85  # 2,000 entries: about 9 standard deviations wide
+    assert np.array_equal(out, recombine(V, G, 0.8, np.random.default_rng(1)))
+
+
+# ---------------------------------------------------------------- options
+
+
+def test_defaults():
+    algo = AMOABC()
+    assert algo.min_step == "auto" and algo.guide_crossover == 0.8
+    assert algo.vanish_mutation is FINE_MUTATION
+    algo.setup(get_problem("zdt1"), termination=("n_eval", 200), seed=1)
+    assert algo.min_step_ == 0.0
+    algo = AMOABC()
+    algo.setup(get_problem("zdt1", n_var=301), termination=("n_eval", 200), seed=1)
+    assert algo.min_step_ == 0.01
+
+
+@pytest.mark.parametrize("kw, match", [
+    ({"min_step": "always"}, "min_step must be a finite number >= 0 and <= 1 or 'auto'"),
+    ({"min_step": -0.1}, "min_step must be"),
+    ({"min_step": float("nan")}, "min_step must be"),
+    ({"guide_crossover": 1.5}, "guide_crossover must be"),
+    ({"vanish_mutation": "pm"}, "vanish_mutation must be a pymoo Mutation or None"),
+])
+def test_bad_values_name_the_parameter(kw, match):
+    with pytest.raises(ValueError, match=match):
+        AMOABC(**kw)
+
+
+def test_up_to_300_variables_the_default_is_the_algorithm_without_it():
+    def F(**kw):
+        return minimize(get_problem("zdt1"), AMOABC(**kw), ("n_eval", 2000), seed=3).F
+
+    assert np.array_equal(F(), F(min_step=0))
+    assert not np.array_equal(F(), F(min_step=0.01))
+
+
+# ---------------------------------------------------------------- behaviour
+
+
+def test_exactly_the_vanishing_moves_are_mutated():
+    spy = Identity()
+    seen = 0
+    for phase, parents, _archive, X in asks(wide_zdt1(), min_step=0.01, guide_crossover=0.0,
+                                            vanish_mutation=spy):
+        if phase == "scout":
+            continue
+        p = wide_zdt1()
+        rows = vanishing_rows(X, parents, p.xl, p.xu, 0.01)
+        if len(rows) == 0:
+            continue
+        given = spy.calls.pop(0)
+        assert np.array_equal(given, X[rows])  # exactly those rows, in order
+        seen += len(rows)
+    assert not spy.calls and seen > 50  # 210 measured
+
+
+def copies_of_archive_members(**kw):
+    copied = 0
+    for phase, _parents, archive, X in asks(wide_zdt1(), guide_crossover=1.0,
+                                            vanish_mutation=None, **kw):
+        if phase != "scout":
+            same = np.abs(X[:, None, :] - archive[None]).max(axis=2) == 0
+            copied += int(same.any(axis=1).sum())
+    return copied
+
+
+def test_a_full_crossover_copies_the_guide():
+    on, off = copies_of_archive_members(min_step=0.01), copies_of_archive_members(min_step=0)
+    assert on > 100 and on > 3 * off  # 308 and 45 measured
+
+
+def test_reproducible_from_the_seed():
+    def F(seed):
+        return minimize(wide_zdt1(), AMOABC(min_step=0.01), ("n_eval", 1500), seed=seed).F
+
+    a = F(4)
+    assert np.array_equal(a, F(4)) and not np.array_equal(a, F(5))
