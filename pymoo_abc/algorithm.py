@@ -176,24 +176,15 @@ def _check_weights(weights: Any) -> np.ndarray | None:
     return w
 
 
-def _check_dim_rate(dim_rate: Any) -> float | str:
-    if isinstance(dim_rate, str):
-        if dim_rate != "auto":
+def _check_rate_or_auto(name: str, value: Any) -> float | str:
+    """``value`` if it is ``"auto"`` or a finite number in [0, 1]; else ``ValueError`` naming it."""
+    if isinstance(value, str):
+        if value != "auto":
             raise ValueError(
-                f"dim_rate must be a finite number >= 0 and <= 1 or 'auto', got {dim_rate!r}"
+                f"{name} must be a finite number >= 0 and <= 1 or 'auto', got {value!r}"
             )
-        return dim_rate
-    return check_number("dim_rate", dim_rate, 0, 1)
-
-
-def _check_min_step(min_step: Any) -> float | str:
-    if isinstance(min_step, str):
-        if min_step != "auto":
-            raise ValueError(
-                f"min_step must be a finite number >= 0 and <= 1 or 'auto', got {min_step!r}"
-            )
-        return min_step
-    return check_number("min_step", min_step, 0, 1)
+        return value
+    return check_number(name, value, 0, 1)
 
 
 def _check_vanish_mutation(mutation: Any) -> Mutation | None:
@@ -351,7 +342,7 @@ class AMOABC(Algorithm):
         self.archive_size = check_int("archive_size", archive_size, low=1)
         self.phi = get_phi(phi)
         self.weights = _check_weights(weights)
-        self.dim_rate = _check_dim_rate(dim_rate)
+        self.dim_rate = _check_rate_or_auto("dim_rate", dim_rate)
         self.dim_rate_ = math.nan if isinstance(self.dim_rate, str) else self.dim_rate
         self.guidance = check_number("guidance", guidance, low=0)
         self.on_tie = check_choice("on_tie", on_tie, TIE_POLICIES)
@@ -367,7 +358,7 @@ class AMOABC(Algorithm):
         self.segment_guidance = check_number("segment_guidance", segment_guidance, low=0)
         self.mutation = check_mutations(mutation)
         self.mutate_after = check_int("mutate_after", mutate_after, low=0)
-        self.min_step = _check_min_step(min_step)
+        self.min_step = _check_rate_or_auto("min_step", min_step)
         self.min_step_ = math.nan if isinstance(self.min_step, str) else self.min_step
         self.guide_crossover = check_number("guide_crossover", guide_crossover, 0, 1)
         self.vanish_mutation = _check_vanish_mutation(vanish_mutation)

@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-from pymoo.core.mutation import Mutation
 from pymoo.core.population import Population
 from pymoo.indicators.hv import HV
 from pymoo.operators.mutation.pm import PM
@@ -23,18 +22,6 @@ from pymoo_abc.mutation import (
 def final_F(problem="zdt1", n_eval=3000, seed=1, **kw):
     problem = get_problem(problem) if isinstance(problem, str) else problem
     return minimize(problem, AMOABC(**kw), ("n_eval", n_eval), seed=seed).F
-
-
-class Identity(Mutation):
-    """Records what it is given and changes nothing."""
-
-    def __init__(self):
-        super().__init__(prob=1.0)
-        self.calls = []
-
-    def _do(self, problem, X, *args, random_state=None, **kwargs):
-        self.calls.append(X.copy())
-        return X
 
 
 # ---------------------------------------------------------------- options
@@ -89,8 +76,8 @@ def asks(problem, mutation, n_eval=2000, seed=1, **kw):
 
 
 @pytest.mark.parametrize("name, after", [("zdt1", 5), ("tnk", 2), ("zdt1", 0)])
-def test_only_the_candidates_of_stuck_sources_are_mutated(name, after):
-    spy = Identity()
+def test_only_the_candidates_of_stuck_sources_are_mutated(name, after, recording_mutation):
+    spy = recording_mutation()
     mutated = 0
     for phase, trials, X in asks(get_problem(name), spy, mutate_after=after):
         stuck = trials >= after if phase != "scout" else np.zeros(len(trials), dtype=bool)
@@ -101,7 +88,7 @@ def test_only_the_candidates_of_stuck_sources_are_mutated(name, after):
         mutated += stuck.sum()
     assert not spy.calls and mutated > 50
     if after == 0:  # every employed and onlooker candidate
-        assert mutated == sum(len(t) for p, t, _ in asks(get_problem(name), Identity(),
+        assert mutated == sum(len(t) for p, t, _ in asks(get_problem(name), recording_mutation(),
                                                           mutate_after=0) if p != "scout")
 
 
@@ -151,12 +138,12 @@ def test_mutate_array_is_pymoos_do_without_a_population(make):
     assert np.array_equal(fast, slow.get("X")) and not np.array_equal(fast, X)
 
 
-def test_mutate_rows_gives_each_row_one_operator():
+def test_mutate_rows_gives_each_row_one_operator(recording_mutation):
     problem = get_problem("zdt1")
     X = np.random.default_rng(0).random((60, problem.n_var))
     one = mutate_rows((FINE_MUTATION,), problem, X, np.random.default_rng(3))
     assert np.array_equal(one, mutate_array(FINE_MUTATION, problem, X, np.random.default_rng(3)))
-    a, b = Identity(), Identity()
+    a, b = recording_mutation(), recording_mutation()
     out = mutate_rows((a, b), problem, X, np.random.default_rng(3))
     assert np.array_equal(out, X) and len(a.calls) == len(b.calls) == 1
     seen = np.vstack(a.calls + b.calls)

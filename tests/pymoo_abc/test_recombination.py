@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-from pymoo.core.mutation import Mutation
 from pymoo.optimize import minimize
 from pymoo.problems import get_problem
 
@@ -13,18 +12,6 @@ from pymoo_abc.recombination import AUTO_MIN_STEP, auto_min_step, recombine, van
 
 def wide_zdt1():
     return get_problem("zdt1", n_var=150)
-
-
-class Identity(Mutation):
-    """Records what it is given and changes nothing."""
-
-    def __init__(self):
-        super().__init__(prob=1.0)
-        self.calls = []
-
-    def _do(self, problem, X, *args, random_state=None, **kwargs):
-        self.calls.append(X.copy())
-        return X
 
 
 def asks(problem, n_eval=4000, seed=1, **kw):
@@ -113,8 +100,8 @@ def test_up_to_300_variables_the_default_is_the_algorithm_without_it():
 # ---------------------------------------------------------------- behaviour
 
 
-def test_exactly_the_vanishing_moves_are_mutated():
-    spy = Identity()
+def test_exactly_the_vanishing_moves_are_mutated(recording_mutation):
+    spy = recording_mutation()
     seen = 0
     for phase, parents, _archive, X in asks(wide_zdt1(), min_step=0.01, guide_crossover=0.0,
                                             vanish_mutation=spy):
