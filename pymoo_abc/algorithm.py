@@ -72,9 +72,10 @@ from pymoo.core.sampling import Sampling
 from pymoo.operators.sampling.rnd import FloatRandomSampling
 from pymoo.util.display.output import Output
 
-from pymoo_abc.archive import ParetoArchive, empty_front
+from pymoo_abc.archive import CROWDING_LABELS, ParetoArchive, empty_front
 from pymoo_abc.budget import max_evaluations
 from pymoo_abc.diversity import guide_probabilities, isolation
+from pymoo_abc.epsilon import initial_level, level, relax
 from pymoo_abc.fitness import pareto_fitness, roulette, weighted_fitness
 from pymoo_abc.mutation import (
     DEFAULT_MUTATIONS,
@@ -222,6 +223,15 @@ class AMOABC(Algorithm):
         rows, the first ``n_initial`` used. NaN or infinite variables raise ``ValueError``.
     archive_size : int
         Bound on the external Pareto archive that ``res.X``/``res.F`` report. Default 100.
+    archive_pruning : str
+        How an overfull archive is pruned (:func:`~pymoo_abc.archive.truncate`): ``"hv"``
+        removes the least hypervolume contributor one at a time, ``"crowding"`` is pymoo's
+        ``"pcd"`` for two objectives and ``"2nn"`` beyond (the default before ``"hv"``), and
+        ``"pcd"``, ``"2nn"``, ``"mnn"``, ``"cd"``, ``"ce"`` name pymoo's crowding measures
+        (``"ce"`` is pymoo's alias of ``"pcd"``). Default ``"auto"``:
+        ``"hv"`` for two and three objectives, ``"2nn"`` beyond; ``"hv"`` raised the HV of
+        DTLZ2 from 0.747 to 0.757 and won on 3 more problems of the suite
+        (:ref:`measured <defaults-pruning>`).
     phi : str, PhiRule or callable
         Coefficient rule: ``"abc"`` (``U[-1, 1]``), the paper's ``"amoabc1"``, ``"amoabc2"``,
         ``"amoabc3"``, a :class:`~pymoo_abc.phi.PhiRule` or ``func(algorithm, shape)``.
@@ -311,6 +321,7 @@ class AMOABC(Algorithm):
         n_scouts: int = 1,
         sampling: Sampling | Population | np.ndarray = FLOAT_RANDOM_SAMPLING,
         archive_size: int = 100,
+        archive_pruning: str = "auto",
         phi: str | PhiRule | Callable[..., Any] = "amoabc1",
         weights: Sequence[float] | None = None,
         dim_rate: float | str = "auto",
@@ -328,6 +339,7 @@ class AMOABC(Algorithm):
         guide_crossover: float = 0.8,
         vanish_mutation: Mutation | None = FINE_MUTATION,
         waggle: bool = False,
+        epsilon_until: float = 0.0,
         output: Output = AMOABC_OUTPUT,
         **kwargs: Any,
     ) -> None:
@@ -340,6 +352,9 @@ class AMOABC(Algorithm):
         self.limit = None if limit is None else check_int("limit", limit, low=1)
         self.n_scouts = check_int("n_scouts", n_scouts, low=0)
         self.archive_size = check_int("archive_size", archive_size, low=1)
+        self.archive_pruning = check_choice(
+            "archive_pruning", archive_pruning, ("auto", *CROWDING_LABELS)
+        )
         self.phi = get_phi(phi)
         self.weights = _check_weights(weights)
         self.dim_rate = _check_rate_or_auto("dim_rate", dim_rate)
@@ -363,6 +378,7 @@ class AMOABC(Algorithm):
         self.guide_crossover = check_number("guide_crossover", guide_crossover, 0, 1)
         self.vanish_mutation = _check_vanish_mutation(vanish_mutation)
         self.waggle = check_bool("waggle", waggle)
+        self.epsilon_until = check_number("epsilon_until", epsilon_until, 0, 1)
         self.sampling = _check_sampling(sampling)
         self.initialization = Initialization(sampling)
 
@@ -378,6 +394,7 @@ class AMOABC(Algorithm):
         self._max_evals = math.inf
         self._guide_p: np.ndarray | None = None  # crowding guide weights, once per cycle
         self.n_invalid = 0  # evaluations with a NaN or infinite objective or constraint
+        self.eps0 = 0.0  # starting level of the epsilon-constraint schedule (0: off)
         # waggle: per source, the sign (-1, 0, +1) of each dimension of its last successful
         # step; a row of zeros is no memory (None unless ``waggle``)
         self.waggle_sign: np.ndarray | None = None
@@ -416,13 +433,16 @@ class AMOABC(Algorithm):
     def _initialize_advance(self, infills: Population | None = None, **kwargs: Any) -> None:
         X, F, CV = evaluated_arrays(self.problem, infills)
         self.n_invalid += n_invalid(CV)
-        self.pareto_archive = ParetoArchive(self.archive_size).add(infills, X, F, CV)
+        pruning = None if self.archive_pruning == "auto" else self.archive_pruning
+        self.pareto_archive = ParetoArchive(self.archive_size, pruning).add(infills, X, F, CV)
         Fs = F if self.weights is None else (F @ self.weights)[:, None]
+        finite_budget = math.isfinite(self._max_evals)
+        self.eps0 = initial_level(CV) if self.epsilon_until > 0 and finite_budget else 0.0
         if len(infills) < self.n_sources:  # the budget did not even allow the initial colony
             self.termination.terminate()
             keep = np.arange(len(infills))
         elif len(infills) > self.n_sources:
-            keep = np.sort(best_sources(Fs, CV, self.n_sources))
+            keep = np.sort(best_sources(Fs, relax(CV, self.epsilon()), self.n_sources))
         else:
             keep = np.arange(len(infills))
         self.pop = infills[keep]
@@ -523,6 +543,11 @@ class AMOABC(Algorithm):
 
     # ---------------------------------------------------------------- helpers
 
+    def epsilon(self) -> float:
+        """The current level of the epsilon-constraint schedule (:mod:`pymoo_abc.epsilon`)."""
+        until = self.epsilon_until * self._max_evals
+        return level(self.eps0, self.evaluator.n_eval, until) if self.eps0 > 0 else 0.0
+
     def _remaining(self) -> float:
         return self._max_evals - self.evaluator.n_eval
 
@@ -544,10 +569,11 @@ class AMOABC(Algorithm):
         self._X[idx], self._F[idx], self._CV[idx] = X[rows], F[rows], CV[rows]
 
     def _source_fitness(self) -> np.ndarray:
+        CV = relax(self._CV, self.epsilon())
         if self.weights is None:
-            self.fitness = pareto_fitness(self._F, self._CV)
+            self.fitness = pareto_fitness(self._F, CV)
         else:
-            self.fitness = weighted_fitness(self._F[:, 0], self._CV)
+            self.fitness = weighted_fitness(self._F[:, 0], CV)
         return self.fitness
 
     def _abandoned(self) -> np.ndarray:
@@ -690,8 +716,15 @@ class AMOABC(Algorithm):
                 prefer = isolation(F, arch_F) > isolation(self._F[parents], arch_F)
             else:
                 prefer = np.zeros(len(parents), dtype=bool)
+        eps = self.epsilon()
         take = greedy_replace(
-            self._F[parents], self._CV[parents], F, CV, self.on_tie, self.random_state, prefer
+            self._F[parents],
+            relax(self._CV[parents], eps),
+            F,
+            relax(CV, eps),
+            self.on_tie,
+            self.random_state,
+            prefer,
         )
         # several onlookers may work on the same source: the last successful one wins, and
         # the trial counter is reset if any of them succeeded, raised by the failures otherwise

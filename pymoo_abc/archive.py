@@ -9,13 +9,20 @@ Every evaluated batch is merged into the archive (:func:`update_archive`):
    least infeasible solution, as pymoo's ``filter_optimum(least_infeasible=True)`` does);
 2. keep the non-dominated front (pymoo's ``NonDominatedSorting``);
 3. drop objective-space duplicates (the older copy stays);
-4. if more than ``max_size`` remain, prune with pymoo's iterative crowding measures (the
-   wrappers of ``pymoo.operators.survival.rank_and_crowding.metrics``, ``do(F, n_remove=...)``):
-   pruning crowding distance (``"pcd"``) for two objectives and 2-nearest-neighbour pruning
-   (``"2nn"``) for three or more. Extremes are always kept. The measures get a normalised copy
-   of ``F`` with constant columns removed, so ties on an objective's maximum or minimum cannot
-   produce ``0 / 0``; as the set is already duplicate-free, the wrappers' own duplicate filter
-   (an extra pairwise-distance pass) is switched off for the pruning measures.
+4. if more than ``max_size`` remain, prune. For two and three objectives the default
+   (``"hv"``) removes, one at a time, the member of least hypervolume contribution, as
+   SMS-EMOA's survival does: contributions by moocore's ``hv_contributions`` (the HV backend
+   pymoo installs; O(n log n) in 2-D and 3-D) in the archive's normalised objective space
+   against the reference point :data:`HV_REFERENCE` (1.1, the point of the normalised HV
+   the benchmarks report). For four or more objectives, where exact contributions are
+   costly, the default is pymoo's 2-nearest-neighbour pruning (``"2nn"``); pymoo's other
+   iterative crowding measures (the wrappers of
+   ``pymoo.operators.survival.rank_and_crowding.metrics``, ``do(F, n_remove=...)``) can be
+   chosen by label. Extremes (each objective's minimum) are always kept. The measures get a
+   normalised copy of ``F`` with constant columns removed, so ties on an objective's maximum
+   or minimum cannot produce ``0 / 0``; as the set is already duplicate-free, the wrappers' own
+   duplicate filter (an extra pairwise-distance pass) is switched off for the pruning
+   measures.
 
 Batches after the first are merged incrementally (candidates weakly dominated by the archive are
 dropped first, then archive members dominated by an entering candidate), which gives the same
@@ -28,6 +35,7 @@ import functools
 from typing import Any
 
 import numpy as np
+from moocore import hv_contributions
 from pymoo.core.population import Population
 from pymoo.functions import load_function
 from pymoo.operators.survival.rank_and_crowding.metrics import (
@@ -66,9 +74,80 @@ def _measure(label: str) -> object:
     return get_crowding_function(label)
 
 
+#: reference point (per normalised objective) of the hypervolume pruning
+HV_REFERENCE = 1.1
+
+#: pruning measures: the hypervolume contribution, pymoo's crowding by the number of
+#: objectives (``"pcd"`` for two, ``"2nn"`` beyond) and pymoo's crowding labels
+CROWDING_LABELS = ("hv", "crowding", "pcd", "2nn", "mnn", "cd", "ce")
+
+
 def crowding_label(n_obj: int) -> str:
-    """Default pruning measure: ``"pcd"`` for two objectives, ``"2nn"`` for three or more."""
-    return "pcd" if n_obj <= 2 else "2nn"
+    """Default pruning measure: ``"hv"`` for two or three objectives, ``"2nn"`` beyond."""
+    return "hv" if n_obj <= 3 else "2nn"
+
+
+def hv_prune(Fn: np.ndarray, n_keep: int, ref: float = HV_REFERENCE) -> np.ndarray:
+    """Indices (ascending) of ``n_keep`` rows left by removing least HV contributors one by one.
+
+    Parameters
+    ----------
+    Fn : ndarray, shape (n, n_obj)
+        Mutually non-dominated, distinct, normalised objective vectors.
+    n_keep : int
+        How many to keep (``>= n_obj``: each objective's minimum is always kept).
+    ref : float
+        Reference point, the same in every objective.
+
+    Returns
+    -------
+    ndarray of int
+    """
+    protected = np.zeros(len(Fn), dtype=bool)
+    protected[np.argmin(Fn, axis=0)] = True
+    if Fn.shape[1] == 2:
+        return _hv_prune_2d(Fn, n_keep, float(ref), protected)
+    alive = np.arange(len(Fn))
+    ref_point = np.full(Fn.shape[1], float(ref))
+    while len(alive) > n_keep:
+        c = hv_contributions(Fn[alive], ref=ref_point)
+        c[protected[alive]] = np.inf
+        alive = np.delete(alive, int(np.argmin(c)))
+    return alive
+
+
+def _hv_prune_2d(Fn: np.ndarray, n_keep: int, ref: float, protected: np.ndarray) -> np.ndarray:
+    """:func:`hv_prune` in two objectives: a removal changes its two neighbours' contributions.
+
+    Sorted by the first objective, a point's contribution is the rectangle between its
+    neighbours, ``(x_next - x) * (y_prev - y)``, with ``ref`` beyond the ends; after a removal
+    only the two neighbours' rectangles are recomputed (O(1) instead of a new sweep).
+    """
+    order = np.argsort(Fn[:, 0], kind="stable")
+    x, y = Fn[order, 0].tolist(), Fn[order, 1].tolist()
+    n = len(order)
+    prev, nxt = list(range(-1, n - 1)), list(range(1, n + 1))
+
+    def contribution(i: int) -> float:
+        if protected[order[i]]:
+            return np.inf
+        x_next = ref if nxt[i] == n else x[nxt[i]]
+        y_prev = ref if prev[i] < 0 else y[prev[i]]
+        return (x_next - x[i]) * (y_prev - y[i])
+
+    c = np.array([contribution(i) for i in range(n)])
+    for _ in range(n - n_keep):
+        k = int(np.argmin(c))
+        c[k] = np.inf  # removed: never the minimum again
+        p, q = prev[k], nxt[k]
+        if p >= 0:
+            nxt[p] = q
+            c[p] = contribution(p)
+        if q < n:
+            prev[q] = p
+            c[q] = contribution(q)
+    removed = np.isposinf(c) & ~protected[order]
+    return np.sort(order[~removed])
 
 
 def truncate(F: np.ndarray, n_keep: int, crowding: str | None = None) -> np.ndarray:
@@ -81,7 +160,8 @@ def truncate(F: np.ndarray, n_keep: int, crowding: str | None = None) -> np.ndar
     n_keep : int
         How many to keep (``>= 1``).
     crowding : str, optional
-        A pymoo crowding label (``"cd"``, ``"pcd"``, ``"mnn"``, ``"2nn"``); default
+        ``"hv"`` (:func:`hv_prune`), ``"crowding"`` (``"pcd"`` for two objectives, ``"2nn"``
+        beyond) or a pymoo crowding label (``"cd"``, ``"pcd"``, ``"mnn"``, ``"2nn"``); default
         :func:`crowding_label`.
 
     Returns
@@ -103,7 +183,11 @@ def truncate(F: np.ndarray, n_keep: int, crowding: str | None = None) -> np.ndar
         pick = np.unique(np.round(np.linspace(0, n - 1, n_keep)).astype(int))
         return np.sort(order[pick])
     label = crowding or crowding_label(Fn.shape[1])
-    d = _measure(label).do(Fn.copy(), n_remove=n - n_keep)
+    if label == "crowding":
+        label = "pcd" if Fn.shape[1] == 2 else "2nn"
+    if label == "hv" and n_keep >= Fn.shape[1]:
+        return hv_prune(Fn, n_keep)
+    d = _measure("2nn" if label == "hv" else label).do(Fn.copy(), n_remove=n - n_keep)
     keep = np.argsort(-d, kind="stable")[:n_keep]
     return np.sort(keep)
 

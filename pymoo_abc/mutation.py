@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 from pymoo.core.mutation import Mutation
 from pymoo.core.variable import get
-from pymoo.operators.mutation.pm import PM
+from pymoo.operators.mutation.pm import PM, PolynomialMutation, mut_pm
 
 #: steps of a few per cent of the bounds; each variable with probability ``1 / n_var``
 FINE_MUTATION = PM(prob=1.0, eta=20)
@@ -68,14 +68,55 @@ def mutate_rows(
 ) -> np.ndarray:
     """Mutate every row of ``X`` by one of ``mutations``, drawn uniformly per row.
 
-    With a single operator nothing is drawn: the result is :func:`mutate_array`'s.
+    With a single operator nothing is drawn: the result is :func:`mutate_array`'s. When every
+    operator is a pymoo polynomial mutation that differs from the others only in its
+    distribution index and ``prob`` (the default pair), all rows go through one call of
+    pymoo's ``mut_pm`` with a per-row index (:func:`_polynomial_rows`).
     """
     if len(mutations) == 1:
         return mutate_array(mutations[0], problem, X, random_state)
     pick = random_state.integers(0, len(mutations), size=len(X))
+    if _same_polynomial(mutations, problem):
+        return _polynomial_rows(mutations, pick, problem, X, random_state)
     out = X.copy()
     for k, mutation in enumerate(mutations):
         rows = np.flatnonzero(pick == k)
         if len(rows):
             out[rows] = mutate_array(mutation, problem, X[rows], random_state)
     return out
+
+
+def _same_polynomial(mutations: Sequence[Mutation], problem: Any) -> bool:
+    """Whether all are pymoo's polynomial mutation with one ``prob_var`` and ``at_least_once``."""
+    first = mutations[0]
+    return all(
+        isinstance(m, PolynomialMutation)
+        and type(m)._do is PolynomialMutation._do
+        and m.at_least_once == first.at_least_once
+        and m.get_prob_var(problem) == first.get_prob_var(problem)
+        for m in mutations
+    )
+
+
+def _polynomial_rows(
+    mutations: Sequence[PolynomialMutation],
+    pick: np.ndarray,
+    problem: Any,
+    X: np.ndarray,
+    random_state: np.random.Generator,
+) -> np.ndarray:
+    """Row ``i`` mutated by ``mutations[pick[i]]``, in one ``mut_pm`` call (per-row ``eta``)."""
+    eta = np.array([float(get(m.eta)) for m in mutations])[pick]
+    prob = np.array([float(get(m.prob)) for m in mutations])[pick]
+    first = mutations[0]
+    Xp = mut_pm(
+        X.astype(float),
+        problem.xl,
+        problem.xu,
+        eta,
+        first.get_prob_var(problem, size=len(X)),
+        at_least_once=first.at_least_once,
+        random_state=random_state,
+    )
+    keep = random_state.random(size=len(X)) <= prob
+    return np.where(keep[:, None], Xp, X)

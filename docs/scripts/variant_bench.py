@@ -43,6 +43,13 @@ VARIANTS = {
     "cross0": {"min_step": AUTO_MIN_STEP, "guide_crossover": 0.0},
     "nomut": {"min_step": AUTO_MIN_STEP, "vanish_mutation": None},
     "coarsemut": {"min_step": AUTO_MIN_STEP, "vanish_mutation": COARSE_MUTATION},
+    # the archive's pruning
+    "crowding": {"archive_pruning": "crowding"},
+    # the epsilon-constraint schedule
+    "noeps": {"epsilon_until": 0.0},
+    "eps03": {"epsilon_until": 0.3},
+    "eps05": {"epsilon_until": 0.5},
+    "eps08": {"epsilon_until": 0.8},
 }
 
 

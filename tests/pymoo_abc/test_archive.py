@@ -6,11 +6,15 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from pymoo.core.population import Population
+from pymoo.indicators.hv import HV
 from pymoo.util.dominator import Dominator
 
 from pymoo_abc.archive import (
+    HV_REFERENCE,
     ParetoArchive,
     _weakly_dominates,
+    crowding_label,
+    hv_prune,
     select_archive,
     truncate,
     update_archive,
@@ -103,12 +107,48 @@ def test_ties_on_an_objective_maximum_do_not_crash():
         [[0, 5, 3], [1, 4, 3], [2, 3, 3], [3, 2, 3], [4, 1, 3], [5, 0, 3], [2, 2, 0], [1, 1, 3.0]]
     )
     F = F[~dominated_rows(F)]
-    for label in (None, "pcd", "mnn", "2nn", "cd"):
+    for label in (None, "hv", "crowding", "pcd", "mnn", "2nn", "cd"):
         keep = truncate(F, 3, label)
         assert len(keep) == 3
     # a constant objective is ignored rather than divided by zero
     G = np.column_stack([np.linspace(0, 1, 9), np.linspace(1, 0, 9), np.full(9, 2.0)])
     assert len(truncate(G, 4)) == 4
+
+
+def test_default_pruning_is_hv_up_to_three_objectives():
+    assert [crowding_label(m) for m in (2, 3, 4, 5)] == ["hv", "hv", "2nn", "2nn"]
+
+
+def _front(n, m, seed):
+    """``n`` random points on the positive unit sphere (mutually non-dominated, distinct)."""
+    F = np.abs(np.random.default_rng(seed).normal(size=(n, m))) + 1e-3
+    return F / np.linalg.norm(F, axis=1, keepdims=True)
+
+
+@pytest.mark.parametrize("m", [2, 3])
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_hv_prune_removes_the_least_contributor_each_time(m, seed):
+    # reference: the contributions as differences of pymoo's HV, recomputed after each removal
+    F = _front(14, m, seed)
+    Fn = (F - F.min(axis=0)) / (F.max(axis=0) - F.min(axis=0))
+    hv = HV(ref_point=np.full(m, HV_REFERENCE))
+    alive = list(range(len(Fn)))
+    ends = set(np.argmin(Fn, axis=0).tolist())
+    while len(alive) > 6:
+        total = hv(Fn[alive])
+        loss = {i: total - hv(Fn[[j for j in alive if j != i]]) for i in alive if i not in ends}
+        alive.remove(min(loss, key=loss.get))
+    assert hv_prune(Fn, 6).tolist() == sorted(alive)
+
+
+@pytest.mark.parametrize("m", [2, 3])
+def test_hv_pruning_keeps_more_hypervolume_than_crowding(m):
+    F = _front(150, m, 7)
+    Fn = (F - F.min(axis=0)) / (F.max(axis=0) - F.min(axis=0))
+    hv = HV(ref_point=np.full(m, HV_REFERENCE))
+    by_hv = truncate(F, 40, "hv")
+    assert set(np.argmin(F, axis=0).tolist()) <= set(by_hv.tolist())
+    assert hv(Fn[by_hv]) > hv(Fn[truncate(F, 40, "pcd" if m == 2 else "2nn")])
 
 
 def test_least_infeasible_fallback_and_recovery():
@@ -146,3 +186,21 @@ def test_incremental_archive_equals_sorting_the_pool(pool, n_batches):
     got = arch.F[np.lexsort(arch.F.T[::-1])]
     want = F[keep][np.lexsort(F[keep].T[::-1])]
     assert np.array_equal(got, want)
+
+
+def test_amoabc_archive_pruning_option():
+    from pymoo.optimize import minimize
+    from pymoo.problems import get_problem
+
+    from pymoo_abc import AMOABC
+
+    with pytest.raises(ValueError, match="archive_pruning"):
+        AMOABC(archive_pruning="hypervolume")
+    problem = get_problem("zdt1")
+    runs = {p: minimize(problem, AMOABC(archive_pruning=p), ("n_eval", 5000), seed=2)
+            for p in ("auto", "hv", "pcd")}
+    assert np.array_equal(runs["auto"].F, runs["hv"].F)
+    assert not np.array_equal(runs["hv"].F, runs["pcd"].F)
+    hv = HV(ref_point=np.full(2, 1.1))
+    assert len(runs["hv"].F) == len(runs["pcd"].F) == 100
+    assert hv(runs["hv"].F) > hv(runs["pcd"].F)

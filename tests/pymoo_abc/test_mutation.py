@@ -149,3 +149,31 @@ def test_mutate_rows_gives_each_row_one_operator(recording_mutation):
     seen = np.vstack(a.calls + b.calls)
     assert len(seen) == len(X) and len(np.unique(seen, axis=0)) == len(X)
     assert 10 < len(a.calls[0]) < 50  # drawn uniformly: 30 expected
+
+
+def test_polynomial_operators_share_one_call_with_a_per_row_index():
+    problem = get_problem("zdt1")
+    X = np.random.default_rng(0).random((400, problem.n_var))
+    # two equal operators: the draws of one operator on every row, after the pick
+    twin = mutate_rows((PM(prob=1.0, eta=20), PM(prob=1.0, eta=20)), problem, X,
+                       np.random.default_rng(5))
+    rng = np.random.default_rng(5)
+    rng.integers(0, 2, size=len(X))
+    assert np.array_equal(twin, mutate_array(PM(prob=1.0, eta=20), problem, X, rng))
+    # the default pair: the rows picked for the coarse operator take the larger steps
+    out = mutate_rows(DEFAULT_MUTATIONS, problem, X, np.random.default_rng(5))
+    pick = np.random.default_rng(5).integers(0, 2, size=len(X))
+    step = np.abs(out - X).max(axis=1)
+    assert np.median(step[pick == 1]) > 3 * np.median(step[pick == 0]) > 0
+    assert np.all((out >= 0) & (out <= 1))
+
+
+def test_other_operators_keep_a_call_each(recording_mutation):
+    problem = get_problem("zdt1")
+    X = np.random.default_rng(0).random((30, problem.n_var))
+    spy = recording_mutation()
+    mutate_rows((FINE_MUTATION, spy), problem, X, np.random.default_rng(1))
+    assert len(spy.calls) == 1  # a non-polynomial operator: no merging
+    mixed = (PM(prob=1.0, eta=20), PM(prob=1.0, eta=1, prob_var=0.5))
+    a = mutate_rows(mixed, problem, X, np.random.default_rng(1))
+    assert np.mean(a != X) > 0.1  # prob_var 0.5 honoured on its rows (1/30 elsewhere)
