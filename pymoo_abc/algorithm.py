@@ -30,10 +30,16 @@ default), whose steps are scaled by the bounds instead and so do not vanish; the
 candidate is judged like any other.
 
 A move *vanishes* when it changed no variable by ``min_step`` of its range (by default, beyond
-300 variables only, 1 %): its candidate is then recombined with its guide, each variable taken
+300 variables only, 2 %): its candidate is then recombined with its guide, each variable taken
 from the guide with probability ``guide_crossover``, and mutated by ``vanish_mutation``
 (:mod:`pymoo_abc.recombination`), which gathers into one candidate what different sources
 improved and takes steps that do not shrink with the colony.
+
+With ``epsilon_until > 0`` (and an evaluation budget) the colony's comparisons -- greedy
+selection, the onlookers' roulette and the ranking of the initial sample -- treat a violation
+below the level ``epsilon()`` as feasible; the level starts at the violation of the best fifth
+of the initial sample and shrinks to 0 over that share of the budget (:mod:`pymoo_abc.epsilon`).
+The archive takes truly feasible solutions only.
 
 With ``waggle=True`` a source remembers the direction of its last successful step (the sign of
 each moved dimension, ``waggle_sign``) and its next bees, employed or onlooker, repeat that
@@ -288,9 +294,9 @@ class AMOABC(Algorithm):
     min_step : float or "auto"
         A move that changed no variable by this share of its range *vanishes*: its candidate
         is recombined with its guide and mutated instead (:mod:`pymoo_abc.recombination`;
-        0: never). Default ``"auto"`` (``min_step_``): 0.01 beyond 300 variables, where it
-        won the warehouse swaps (and cost ``warehouse_cross50``), and 0 up to 300, where it
-        cost DTLZ2 and ``crossing10`` (:ref:`measured <defaults-min-step>`).
+        0: never). Default ``"auto"`` (``min_step_``): 0.02 beyond 300 variables, where it
+        won the four warehouses (0.01 won less), and 0 up to 300, where 0.01 cost DTLZ2 and
+        ``crossing10`` (:ref:`measured <defaults-min-step>`).
     guide_crossover : float
         Probability that a vanishing candidate takes each variable from its guide. Default
         0.8; 0.5 gained less on ``warehouse_swap100`` and 0 nothing
@@ -307,6 +313,13 @@ class AMOABC(Algorithm):
         drawn plain or segment move; a failure, a scout or a re-seeding forgets the direction.
         ``waggle_sign`` holds the memory. Default ``False``: it lost on DTLZ4 and won nowhere
         beyond noise (:ref:`measured <defaults-waggle>`).
+    epsilon_until : float
+        The epsilon-constraint schedule (:mod:`pymoo_abc.epsilon`, Takahama and Sakai): over
+        the first ``epsilon_until`` of the evaluation budget the colony's comparisons count a
+        violation below a shrinking level as feasible; the archive stays truly feasible.
+        Needs an evaluation-limited termination (else off). Default 0 (off): at 0.5 it gained
+        on MW2 and TNK and lost on OSY, and MW1 stayed feasible in 11 of 30 seeds either way
+        (:ref:`measured <defaults-epsilon>`).
     output : Output
         The ``verbose=True`` display (default :class:`~pymoo_abc.output.AMOABCOutput`).
     **kwargs

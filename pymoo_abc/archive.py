@@ -124,18 +124,21 @@ def _hv_prune_2d(Fn: np.ndarray, n_keep: int, ref: float, protected: np.ndarray)
     only the two neighbours' rectangles are recomputed (O(1) instead of a new sweep).
     """
     order = np.argsort(Fn[:, 0], kind="stable")
-    x, y = Fn[order, 0].tolist(), Fn[order, 1].tolist()
+    xs, ys, fixed = Fn[order, 0], Fn[order, 1], protected[order]
+    c = (np.append(xs[1:], ref) - xs) * (np.insert(ys[:-1], 0, ref) - ys)
+    c[fixed] = np.inf
+    # the sequential removals: a doubly linked list over the sorted points, scalar updates
+    x, y = xs.tolist(), ys.tolist()
     n = len(order)
     prev, nxt = list(range(-1, n - 1)), list(range(1, n + 1))
 
     def contribution(i: int) -> float:
-        if protected[order[i]]:
+        if fixed[i]:
             return np.inf
         x_next = ref if nxt[i] == n else x[nxt[i]]
         y_prev = ref if prev[i] < 0 else y[prev[i]]
         return (x_next - x[i]) * (y_prev - y[i])
 
-    c = np.array([contribution(i) for i in range(n)])
     for _ in range(n - n_keep):
         k = int(np.argmin(c))
         c[k] = np.inf  # removed: never the minimum again
@@ -146,8 +149,7 @@ def _hv_prune_2d(Fn: np.ndarray, n_keep: int, ref: float, protected: np.ndarray)
         if q < n:
             prev[q] = p
             c[q] = contribution(q)
-    removed = np.isposinf(c) & ~protected[order]
-    return np.sort(order[~removed])
+    return np.sort(order[~(np.isposinf(c) & ~fixed)])
 
 
 def truncate(F: np.ndarray, n_keep: int, crowding: str | None = None) -> np.ndarray:

@@ -19,16 +19,16 @@ from __future__ import annotations
 import numpy as np
 
 #: ``min_step="auto"``: this floor beyond ``AUTO_MIN_STEP_VARS`` variables, none up to it
-AUTO_MIN_STEP = 0.01
+AUTO_MIN_STEP = 0.02
 AUTO_MIN_STEP_VARS = 300
 
 
 def auto_min_step(n_var: int) -> float:
-    """The ``min_step="auto"`` rule: ``0.01`` if ``n_var > 300`` else ``0`` (off).
+    """The ``min_step="auto"`` rule: ``0.02`` if ``n_var > 300`` else ``0`` (off).
 
-    On every problem of the standard suite (at most 30 variables) it cost DTLZ2, DTLZ5, WFG7
-    and TNK, on ``crossing10`` (250 variables) and ``ring_swap6`` (114) it lost or gained
-    nothing, and it won the warehouse swaps (380 to 1,900 variables); see
+    At 0.01 on the standard suite (at most 30 variables) it won ZDT4 and C1-DTLZ1 but cost
+    DTLZ2, DTLZ5, WFG7 and TNK, and on ``crossing10`` (250 variables) and ``ring_swap6`` (114)
+    it lost; it won the warehouse swaps (380 to 1,900 variables), where 0.02 won more; see
     :ref:`defaults-min-step`.
     """
     n_var = int(n_var)

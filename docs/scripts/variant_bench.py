@@ -21,7 +21,6 @@ from concurrent.futures import ProcessPoolExecutor
 from pymoo_abc.cli.parser import int_between
 from pymoo_abc.cli.registry import known_problems
 from pymoo_abc.mutation import COARSE_MUTATION, FINE_MUTATION
-from pymoo_abc.recombination import AUTO_MIN_STEP
 
 #: argparse type of the counts: an integer >= 1
 POSITIVE = int_between(1)
@@ -37,12 +36,12 @@ VARIANTS = {
     "always": {"mutate_after": 0},
     # the recombination of vanishing moves (min_step)
     "nostep": {"min_step": 0},
-    "step01": {"min_step": AUTO_MIN_STEP},
+    "step01": {"min_step": 0.01},
     "step02": {"min_step": 0.02},
-    "cross05": {"min_step": AUTO_MIN_STEP, "guide_crossover": 0.5},
-    "cross0": {"min_step": AUTO_MIN_STEP, "guide_crossover": 0.0},
-    "nomut": {"min_step": AUTO_MIN_STEP, "vanish_mutation": None},
-    "coarsemut": {"min_step": AUTO_MIN_STEP, "vanish_mutation": COARSE_MUTATION},
+    "cross05": {"min_step": 0.01, "guide_crossover": 0.5},
+    "cross0": {"min_step": 0.01, "guide_crossover": 0.0},
+    "nomut": {"min_step": 0.01, "vanish_mutation": None},
+    "coarsemut": {"min_step": 0.01, "vanish_mutation": COARSE_MUTATION},
     # the archive's pruning
     "crowding": {"archive_pruning": "crowding"},
     # the epsilon-constraint schedule

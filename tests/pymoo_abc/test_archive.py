@@ -204,3 +204,15 @@ def test_amoabc_archive_pruning_option():
     hv = HV(ref_point=np.full(2, 1.1))
     assert len(runs["hv"].F) == len(runs["pcd"].F) == 100
     assert hv(runs["hv"].F) > hv(runs["pcd"].F)
+
+
+def test_quality_floor_on_dtlz2_with_hv_pruning():
+    # measured 0.7567-0.7572 over seeds 1-11 at 10,000 evaluations (pymoo's crowding pruning,
+    # archive_pruning="crowding": 0.7445-0.7479)
+    from pymoo.optimize import minimize
+    from pymoo.problems import get_problem
+
+    from pymoo_abc import AMOABC
+
+    res = minimize(get_problem("dtlz2", n_obj=3), AMOABC(), ("n_eval", 10000), seed=4)
+    assert HV(ref_point=np.full(3, 1.1))(res.F) > 0.752

@@ -34,7 +34,7 @@ def asks(problem, n_eval=4000, seed=1, **kw):
 
 def test_auto_min_step_is_off_up_to_300_variables():
     assert auto_min_step(1) == auto_min_step(300) == 0.0
-    assert auto_min_step(301) == auto_min_step(5000) == AUTO_MIN_STEP == 0.01
+    assert auto_min_step(301) == auto_min_step(5000) == AUTO_MIN_STEP == 0.02
     with pytest.raises(ValueError, match="n_var: expected a positive integer, got 0"):
         auto_min_step(0)
 
@@ -74,7 +74,7 @@ def test_defaults():
     assert algo.min_step_ == 0.0
     algo = AMOABC()
     algo.setup(get_problem("zdt1", n_var=301), termination=("n_eval", 200), seed=1)
-    assert algo.min_step_ == 0.01
+    assert algo.min_step_ == 0.02
 
 
 @pytest.mark.parametrize("kw, match", [
