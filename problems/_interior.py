@@ -45,9 +45,12 @@ def _as_segments(p: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, 
     return p, q, scale
 
 
-def interior_length(p: np.ndarray, q: np.ndarray, edges: np.ndarray | PreparedEdges) -> np.ndarray:
+def interior_length(
+    p: np.ndarray, q: np.ndarray, edges: np.ndarray | PreparedEdges, scale: float | None = None
+) -> np.ndarray:
     """Length of each segment inside the open interior (see :func:`problems.geometry`)."""
-    p, q, scale = _as_segments(p, q)
+    p, q, largest = _as_segments(p, q)
+    scale = largest if scale is None else float(scale)
     return interior_of(p[:, 0], p[:, 1], q[:, 0], q[:, 1], edges, scale)
 
 

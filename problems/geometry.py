@@ -76,7 +76,13 @@ __all__ = [
 ]
 
 
-def interior_length(p: np.ndarray, q: np.ndarray, edges: np.ndarray | PreparedEdges) -> np.ndarray:
+def interior_length(
+    p: np.ndarray,
+    q: np.ndarray,
+    edges: np.ndarray | PreparedEdges,
+    *,
+    scale: float | None = None,
+) -> np.ndarray:
     """Length of each segment inside the open interior of a polygonal region.
 
     Parameters
@@ -86,15 +92,20 @@ def interior_length(p: np.ndarray, q: np.ndarray, edges: np.ndarray | PreparedEd
     edges : array_like, shape (n_edges, 2, 2), or PreparedEdges
         Boundary edges of the region (exteriors and holes, closed curves, any orientation),
         interpreted with the even-odd rule; or the result of :func:`prepare_edges` for reuse.
+    scale : float, optional
+        The coordinate scale of the rounding tolerance below; default the largest absolute
+        coordinate of ``p`` and ``q``. With the default a segment's result can depend, within
+        the tolerance, on the other segments of the call; pass a fixed scale (the problem
+        passes its bounds') to make every segment's result independent of the others.
 
     Returns
     -------
     ndarray, shape (n_segments,)
         Length inside the open interior.  Touching the boundary, running along an edge and
         passing through a vertex without entering give exactly 0; otherwise exact up to
-        rounding (vertices within ``RTOL * scale`` of a segment's line, ``RTOL = 1e-10`` and
-        ``scale`` the largest absolute coordinate, are treated as on it, and results below
-        that are reported as 0).
+        rounding (vertices within ``RTOL * max(scale, s)`` of a segment's line, ``RTOL =
+        1e-10`` and ``s`` the edges' largest absolute coordinate, are treated as on it, and
+        results below that are reported as 0).
 
     Raises
     ------
@@ -109,7 +120,7 @@ def interior_length(p: np.ndarray, q: np.ndarray, edges: np.ndarray | PreparedEd
     ...                 square)
     array([2., 0.])
     """
-    return _interior_length(p, q, edges)
+    return _interior_length(p, q, edges, scale)
 
 
 def _flat(paths: np.ndarray, times: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:

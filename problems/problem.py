@@ -148,6 +148,9 @@ class MultiRobotPathProblem(Problem):
         self.conflicts = check_choice("conflicts", conflicts, CONFLICTS)
         self.max_wait = resolve_max_wait(arena, max_wait)
         self._edges = prepare_edges(arena.edges)
+        # the rounding scale of the geometry, fixed per problem (the bounds' largest coordinate)
+        # so that a solution's F and G never depend on the other solutions of its batch
+        self._scale = float(np.abs(np.asarray(arena.bounds, dtype=float)).max())
         self._reference: np.ndarray | None = None
         n_rob = arena.n_robots
         self.n_path_var = n_rob * self.n_waypoints * 2
@@ -305,7 +308,8 @@ class MultiRobotPathProblem(Problem):
         n, n_rob, k = paths.shape[:3]
         p = paths[:, :, :-1].reshape(-1, 2)
         q = paths[:, :, 1:].reshape(-1, 2)
-        inside = interior_length(p, q, self._edges).reshape(n, n_rob, k - 1).sum(axis=2)
+        inside = interior_length(p, q, self._edges, scale=self._scale)
+        inside = inside.reshape(n, n_rob, k - 1).sum(axis=2)
         return self._columns(inside, times, paths if points is None else points)
 
     def _columns(
@@ -341,9 +345,9 @@ class MultiRobotPathProblem(Problem):
         sy = paths[:, :, 1:, 1] - paths[:, :, :-1, 1]
         length = _lengths(sx, sy)
         times, points = _schedule(paths, *self.decode_timing(x), length)
-        scale = float(np.abs(paths).max()) if paths.size else 0.0
-        if not np.isfinite(scale):  # the maximum propagates NaN and inf
+        if not np.isfinite(paths).all():
             raise ValueError("segment end points contain NaN or inf")
+        scale = self._scale
         seg = _ObjectiveSegments(paths, arrival_times(times), (sx, sy, length, scale))
         out["F"] = _objective_values(seg, self.objectives)
         inside = interior_of(

@@ -458,3 +458,18 @@ def test_one_pair_alone_and_in_a_batch_give_the_same_closest_approach():
         k = np.flatnonzero((batch.individual == n) & (batch.a == 0) & (batch.b == 1))[0]
         assert one.distance[0] == batch.distance[k]
         assert one.time[0] == batch.time[k]
+
+
+def test_a_fixed_scale_makes_each_segment_independent_of_the_others():
+    # a segment 3e-10 inside the square, along its top edge: within the rounding tolerance
+    # of a large scale, outside that of a small one
+    square = np.array([[(0, 0), (2, 0)], [(2, 0), (2, 2)], [(2, 2), (0, 2)], [(0, 2), (0, 0)]],
+                      dtype=float)
+    p, q = np.array([[0.5, 2 - 3e-10]]), np.array([[1.5, 2 - 3e-10]])
+    far_p, far_q = np.vstack([p, [[100.0, 100.0]]]), np.vstack([q, [[101.0, 100.0]]])
+    # the default scale is the call's largest coordinate: the far segment changes the answer
+    assert interior_length(p, q, square)[0] == pytest.approx(1.0)
+    assert interior_length(far_p, far_q, square)[0] == 0.0
+    for scale in (10.0, 1.0):
+        alone = interior_length(p, q, square, scale=scale)[0]
+        assert interior_length(far_p, far_q, square, scale=scale)[0] == alone

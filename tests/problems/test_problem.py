@@ -254,3 +254,40 @@ def test_timing_validation():
     paths = untimed.decode(np.full(untimed.n_var, 5.0))
     with pytest.raises(ValueError, match="delays given, but the problem has timing='none'"):
         untimed.encode(paths, delays=[[1.0, 0.0]])
+
+
+@pytest.mark.parametrize("name", ["case2_three", "crossing10"])
+def test_a_solution_is_evaluated_the_same_in_any_batch(name):
+    # the geometry's rounding tolerance is fixed per problem, so F and G of a row never depend
+    # on the other rows (pymoo_abc's archive and `solve` re-evaluate rows in other batches)
+    from problems import PrioritizedSampling
+
+    arena = load_arena(name)
+    timing = arena.metadata.get("timing", "none")
+    problem = MultiRobotPathProblem(arena, n_waypoints=8, timing=timing)
+    rng = np.random.default_rng(2)
+    X = PrioritizedSampling()._do(problem, 30, random_state=rng)
+    X = np.vstack([X, problem.xl + rng.random((10, problem.n_var)) * (problem.xu - problem.xl),
+                   problem.xu[None], problem.xl[None]])
+    F, G = problem.evaluate(X, return_values_of=["F", "G"])
+    for i in range(len(X)):
+        Fi, Gi = problem.evaluate(X[i : i + 1], return_values_of=["F", "G"])
+        # the same up to the last bits of a sum (numpy's order of summation follows the shape)
+        assert np.allclose(Fi[0], F[i], rtol=1e-12, atol=0)
+        assert np.allclose(Gi[0], G[i], rtol=1e-12, atol=1e-12)
+        assert np.array_equal(Gi[0] <= 0, G[i] <= 0)  # feasibility is decided the same way
+
+
+def test_a_path_along_an_obstacle_edge_is_judged_the_same_in_any_batch():
+    # 5e-9 inside the top edge: within the tolerance of the bounds' scale (1e-10 * 100), not
+    # of the row's own (1e-10 * 25); the tolerance must not follow the batch's coordinates
+    y = 20 - 5e-9
+    arena = Arena(bounds=(0, 0, 100, 100), obstacles=[[(10, 10), (20, 10), (20, 20), (10, 20)]],
+                  robots=[((5, y), (25, y))])
+    problem = MultiRobotPathProblem(arena, n_waypoints=1, objectives=("length",))
+    along = [[[5, y], [15, y], [25, y]]]
+    corner = [[[5, y], [100, 100], [25, y]]]
+    X = problem.encode(np.array([along, corner], float))
+    alone = problem.evaluate(X[:1], return_values_of=["G"])
+    batch = problem.evaluate(X, return_values_of=["G"])
+    assert alone[0, 0] == batch[0, 0] == 0.0
