@@ -234,9 +234,12 @@ class AMOABC(Algorithm):
         removes the least hypervolume contributor one at a time, ``"crowding"`` is pymoo's
         ``"pcd"`` for two objectives and ``"2nn"`` beyond (the default before ``"hv"``), and
         ``"pcd"``, ``"2nn"``, ``"mnn"``, ``"cd"``, ``"ce"`` name pymoo's crowding measures
-        (``"ce"`` is pymoo's alias of ``"pcd"``). Default ``"auto"``:
-        ``"hv"`` for two and three objectives, ``"2nn"`` beyond; ``"hv"`` raised the HV of
-        DTLZ2 from 0.747 to 0.757 and won on 3 more problems of the suite
+        (``"ce"`` is pymoo's alias of ``"pcd"``); ``"hv"`` asked for beyond three objectives
+        is exact but slow (pruning 130 members to 100 took 0.13 s in four objectives and 1.4 s
+        in five). Default ``"auto"``:
+        ``"hv"`` for two and three objectives, ``"2nn"`` beyond. Against ``"crowding"``,
+        ``"hv"`` raised the median HV significantly on 12 of the 31 problems of the standard
+        suite (DTLZ2: 0.747 to 0.757) and lowered it on none
         (:ref:`measured <defaults-pruning>`).
     phi : str, PhiRule or callable
         Coefficient rule: ``"abc"`` (``U[-1, 1]``), the paper's ``"amoabc1"``, ``"amoabc2"``,
