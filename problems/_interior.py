@@ -262,7 +262,7 @@ def _pairs_length(
     width = pe.vx.shape[1]
     most = max(1, BLOCK // width)
     edge = _edge_mask(most, width)
-    per = _even_blocks(len(sp), most)
+    per = even_blocks(len(sp), most)
     found: list[tuple] = []  # per block: segments, parameters, left / right flags (or None)
     overlap = np.zeros(n_seg)
     run = np.zeros(len(pe.vx) + 1, np.intp)  # the pairs of row j are run[j]:run[j + 1]
@@ -294,7 +294,7 @@ def _pairs_length(
     return np.maximum(total, 0.0) * 0.5
 
 
-def _even_blocks(n: int, most: int) -> int:
+def even_blocks(n: int, most: int) -> int:
     """Block length for ``n`` items in as few blocks of at most ``most`` as possible, all about
     equal (the same number of blocks, smaller temporaries)."""
     return -(-n // max(1, -(-n // most)))

@@ -28,6 +28,7 @@ import functools
 
 import numpy as np
 
+from ._interior import even_blocks
 from .trajectory import positions_at
 
 _ONE = np.uint64(1)
@@ -91,7 +92,7 @@ def pair_closest(
     d = np.empty(len(ra))
     t = np.empty(len(ra)) if with_time else None
     most = max(1, _DBLOCK // (2 * legs.m))
-    per = -(-len(ra) // max(1, -(-len(ra) // most)))  # as few blocks, of equal length
+    per = even_blocks(len(ra), most)
     for r0 in range(0, len(ra), per):  # blocks of pairs: cache-sized temporaries
         sl = slice(r0, r0 + per)
         dd, tt = _block_closest(legs, ra[sl], rb[sl], with_time)
