@@ -29,11 +29,14 @@ constraint violation, a fine-tuned plan). Its candidates are therefore also muta
 default), whose steps are scaled by the bounds instead and so do not vanish; the mutated
 candidate is judged like any other.
 
-A move *vanishes* when it changed no variable by ``min_step`` of its range (by default, beyond
-300 variables only, 2 %): its candidate is then recombined with its guide, each variable taken
-from the guide with probability ``guide_crossover``, and mutated by ``vanish_mutation``
+A move *vanishes* when it changed no variable by ``min_step`` of its range (2 %): its
+candidate may then be recombined with its guide, each variable taken from the guide with
+probability ``guide_crossover``, and mutated by ``vanish_mutation``
 (:mod:`pymoo_abc.recombination`), which gathers into one candidate what different sources
-improved and takes steps that do not shrink with the colony.
+improved and takes steps that do not shrink with the colony. A share ``vanish_rate`` of the
+vanishing moves is recombined; by default all of them beyond 300 variables, and up to 300 a
+share that follows what the recombined and the kept candidates bring into the archive
+(:mod:`pymoo_abc.credit`, measured on the batch before its greedy selection).
 
 With ``epsilon_until > 0`` (and an evaluation budget) the colony's comparisons -- greedy
 selection, the onlookers' roulette and the ranking of the initial sample -- treat a violation
@@ -80,6 +83,7 @@ from pymoo.util.display.output import Output
 
 from pymoo_abc.archive import CROWDING_LABELS, ParetoArchive, empty_front
 from pymoo_abc.budget import max_evaluations
+from pymoo_abc.credit import OperatorCredit, credit_of
 from pymoo_abc.diversity import guide_probabilities, isolation
 from pymoo_abc.epsilon import initial_level, level, relax
 from pymoo_abc.fitness import pareto_fitness, roulette, weighted_fitness
@@ -92,7 +96,7 @@ from pymoo_abc.mutation import (
 )
 from pymoo_abc.output import AMOABCOutput
 from pymoo_abc.phi import PhiRule, get_phi
-from pymoo_abc.recombination import auto_min_step, recombine, vanishing_rows
+from pymoo_abc.recombination import auto_vanish_rate, recombine, vanishing_rows
 from pymoo_abc.search import (
     REPAIRS,
     auto_dim_rate,
@@ -200,6 +204,17 @@ def _check_vanish_mutation(mutation: Any) -> Mutation | None:
     return mutation
 
 
+def _check_vanish_rate(value: Any) -> float | str:
+    if isinstance(value, str):
+        if value not in ("auto", "adaptive"):
+            raise ValueError(
+                "vanish_rate must be a finite number >= 0 and <= 1, 'adaptive' or 'auto', "
+                f"got {value!r}"
+            )
+        return value
+    return check_number("vanish_rate", value, 0, 1)
+
+
 def _check_sampling(sampling: Any) -> Sampling | Population | np.ndarray:
     if not isinstance(sampling, (Sampling, Population, np.ndarray)):
         raise ValueError(
@@ -294,12 +309,12 @@ class AMOABC(Algorithm):
     mutate_after : int
         Failures in a row from which a source's candidates are mutated (0: every candidate).
         Default 5 (:ref:`measured <defaults-mutation>`).
-    min_step : float or "auto"
+    min_step : float
         A move that changed no variable by this share of its range *vanishes*: its candidate
-        is recombined with its guide and mutated instead (:mod:`pymoo_abc.recombination`;
-        0: never). Default ``"auto"`` (``min_step_``): 0.02 beyond 300 variables, where it
-        won the four warehouses (0.01 won less), and 0 up to 300, where 0.01 cost DTLZ2 and
-        ``crossing10`` (:ref:`measured <defaults-min-step>`).
+        may be recombined with its guide and mutated instead (``vanish_rate``,
+        :mod:`pymoo_abc.recombination`; 0: no move vanishes). Default 0.02: it won the four
+        warehouses against 0.01, and, adapted, ZDT4 and C1-DTLZ1 against 0.01
+        (:ref:`measured <defaults-min-step>`).
     guide_crossover : float
         Probability that a vanishing candidate takes each variable from its guide. Default
         0.8; 0.5 gained less on ``warehouse_swap100`` and 0 nothing
@@ -308,6 +323,13 @@ class AMOABC(Algorithm):
         Applied to the recombined candidates (``None``: none). Default
         :data:`~pymoo_abc.mutation.FINE_MUTATION`, ``PM(prob=1.0, eta=20)``; with the coarse
         steps as well, ``warehouse_swap100`` gained less.
+    vanish_rate : float, "adaptive" or "auto"
+        Probability that a vanishing move is recombined (else it is kept as it is).
+        ``"adaptive"``: the colony adapts it to what the recombined and the kept candidates
+        bring into the archive (:mod:`pymoo_abc.credit`; ``vanish_credit`` holds the
+        measurement). Default ``"auto"`` (``vanish_rate_``): 1 beyond 300 variables, where
+        always recombining won the warehouses, ``"adaptive"`` up to 300, where it raised ZDT4
+        from 0.13 to 0.66 and lost nothing significantly (:ref:`measured <defaults-min-step>`).
     waggle : bool
         The paper's waggle-dance memory (Section 5, "keep this direction as long as the
         fitness increased"): a source whose last move succeeded makes its next move (employed
@@ -351,9 +373,10 @@ class AMOABC(Algorithm):
         segment_guidance: float = 3.0,
         mutation: Mutation | Sequence[Mutation] | None = DEFAULT_MUTATIONS,
         mutate_after: int = 5,
-        min_step: float | str = "auto",
+        min_step: float = 0.02,
         guide_crossover: float = 0.8,
         vanish_mutation: Mutation | None = FINE_MUTATION,
+        vanish_rate: float | str = "auto",
         waggle: bool = False,
         epsilon_until: float = 0.0,
         output: Output = AMOABC_OUTPUT,
@@ -389,10 +412,11 @@ class AMOABC(Algorithm):
         self.segment_guidance = check_number("segment_guidance", segment_guidance, low=0)
         self.mutation = check_mutations(mutation)
         self.mutate_after = check_int("mutate_after", mutate_after, low=0)
-        self.min_step = _check_rate_or_auto("min_step", min_step)
-        self.min_step_ = math.nan if isinstance(self.min_step, str) else self.min_step
+        self.min_step = check_number("min_step", min_step, 0, 1)
         self.guide_crossover = check_number("guide_crossover", guide_crossover, 0, 1)
         self.vanish_mutation = _check_vanish_mutation(vanish_mutation)
+        self.vanish_rate = _check_vanish_rate(vanish_rate)
+        self.vanish_rate_: float | str = self.vanish_rate
         self.waggle = check_bool("waggle", waggle)
         self.epsilon_until = check_number("epsilon_until", epsilon_until, 0, 1)
         self.sampling = _check_sampling(sampling)
@@ -414,6 +438,9 @@ class AMOABC(Algorithm):
         # waggle: per source, the sign (-1, 0, +1) of each dimension of its last successful
         # step; a row of zeros is no memory (None unless ``waggle``)
         self.waggle_sign: np.ndarray | None = None
+        # vanish_rate="adaptive": the measurement, and the last batch's (vanishing rows, arms)
+        self.vanish_credit: OperatorCredit | None = None
+        self._vanish: tuple[np.ndarray, np.ndarray] | None = None
 
     # ------------------------------------------------------------------ hooks
 
@@ -430,7 +457,10 @@ class AMOABC(Algorithm):
             INITIAL_PER_SOURCE * self.n_sources if self.n_initial is None else self.n_initial
         )
         self.dim_rate_ = auto_dim_rate(problem.n_var) if self.dim_rate == "auto" else self.dim_rate
-        self.min_step_ = auto_min_step(problem.n_var) if self.min_step == "auto" else self.min_step
+        rate = self.vanish_rate
+        self.vanish_rate_ = auto_vanish_rate(problem.n_var) if rate == "auto" else rate
+        self.vanish_credit = OperatorCredit() if self.vanish_rate_ == "adaptive" else None
+        self._vanish = None
         self._max_evals = max_evaluations(self.termination)
         self.phi.setup(self)
 
@@ -477,6 +507,7 @@ class AMOABC(Algorithm):
             parents = self._abandoned()
         parents = parents[: int(max(min(self._remaining(), len(parents)), 0))]
         self._parents = parents
+        self._vanish = None
         if self.phase == SCOUT:
             u = self.random_state.random((len(parents), self.problem.n_var))
             X = self.xl + u * (self.xu - self.xl)
@@ -503,6 +534,8 @@ class AMOABC(Algorithm):
                 self._forget(self._parents)
                 self.n_abandoned = len(infills)
             else:
+                if self._vanish is not None:
+                    self._credit(F_all, CV)
                 self._greedy(self._parents, infills, X, F, CV)
 
         if self._remaining() <= 0:
@@ -525,6 +558,8 @@ class AMOABC(Algorithm):
             self.pareto_archive.add(pop, np.vstack(X), np.vstack(F), np.concatenate(CV))
             self._pending = []
         self._guide_p = None
+        if self.vanish_credit is not None:
+            self.vanish_credit.decay()
         if self.reseed_after is not None and self.weights is None:
             self._reseed()
         self.phase = EMPLOYED
@@ -636,7 +671,7 @@ class AMOABC(Algorithm):
         if self.waggle_sign is not None:
             V = self._waggle_moves(V, parents, partner, phi, guide, psi)
         V = repair_bounds(V, X, self.xl, self.xu, self.repair, rng)
-        if self.min_step_ > 0 and guide is not None:
+        if self.min_step > 0 and self.vanish_rate_ != 0 and guide is not None:
             V = self._recombine_vanishing(V, X, guide)
         if self.mutation:
             V = self._mutate(V, parents)
@@ -659,10 +694,16 @@ class AMOABC(Algorithm):
 
         Draws no random number while no move vanishes.
         """
-        rows = vanishing_rows(V, X, self.xl, self.xu, self.min_step_)
+        rows = vanishing_rows(V, X, self.xl, self.xu, self.min_step)
+        rng = self.random_state
+        if self.vanish_credit is not None:
+            arm = self.vanish_credit.choose(len(rows), rng)
+            self._vanish = (rows, arm)
+            rows = rows[arm]
+        elif self.vanish_rate_ < 1:
+            rows = rows[rng.random(len(rows)) < self.vanish_rate_]
         if len(rows) == 0:
             return V
-        rng = self.random_state
         V = V.copy()
         V[rows] = recombine(V[rows], guide[rows], self.guide_crossover, rng)
         if self.vanish_mutation is not None:
@@ -723,6 +764,14 @@ class AMOABC(Algorithm):
     def _forget(self, idx: np.ndarray) -> None:
         if self.waggle_sign is not None:
             self.waggle_sign[idx] = 0.0
+
+    def _credit(self, F: np.ndarray, CV: np.ndarray) -> None:
+        """Credit the vanishing candidates of the last batch to their arm (before greedy)."""
+        rows, arm = self._vanish
+        if len(rows):
+            cv_parent = self._CV[self._parents[rows]]
+            credit = credit_of(self.pareto_archive, F[rows], CV[rows], cv_parent)
+            self.vanish_credit.update(arm, credit)
 
     def _greedy(self, parents: np.ndarray, off: Population, X, F, CV) -> None:
         prefer = None

@@ -226,6 +226,20 @@ class ParetoArchive:
         """Whether the archive holds feasible solutions (else: the least infeasible one)."""
         return len(self.pop) > 0 and bool(self.CV[0] <= 0)
 
+    def would_enter(self, F: np.ndarray, CV: np.ndarray) -> np.ndarray:
+        """Whether each solution ``(F, CV)`` would enter the archive as it is (before pruning).
+
+        A feasible solution enters a feasible archive unless a member weakly dominates it; while
+        the archive holds only the least infeasible solution, a solution enters if it is
+        feasible or less infeasible. An invalid solution (NaN or infinite) never enters.
+        """
+        F, CV = mark_invalid(F, CV)
+        if len(self.pop) == 0:
+            return np.isfinite(CV)
+        if not self.feasible:
+            return CV < self.CV[0]
+        return (CV <= 0) & ~_weakly_dominates(self.F, F).any(axis=0)
+
     def add(
         self,
         new: Population,

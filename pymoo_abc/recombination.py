@@ -9,32 +9,33 @@ candidate is instead recombined with its guide (:func:`recombine`: each variable
 with probability ``guide_crossover``, a uniform crossover) and mutated (``vanish_mutation``,
 pymoo's polynomial mutation with index 20 by default). The recombination gathers into one
 candidate the improvements that different sources made to different variables, which the move
-cannot do; the mutation takes steps scaled by the bounds, which do not shrink. By default this
-happens beyond 300 variables only (:func:`auto_min_step`). See :class:`~pymoo_abc.AMOABC`
-(``min_step``) and :ref:`defaults-min-step` for the measurements.
+cannot do; the mutation takes steps scaled by the bounds, which do not shrink. How many of the
+vanishing moves are recombined is ``vanish_rate``: by default (:func:`auto_vanish_rate`) all of
+them beyond 300 variables, and up to 300 a share that the colony adapts to what each way
+brings into the archive (:mod:`pymoo_abc.credit`). See :class:`~pymoo_abc.AMOABC`
+(``min_step``, ``vanish_rate``) and :ref:`defaults-min-step` for the measurements.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-#: ``min_step="auto"``: this floor beyond ``AUTO_MIN_STEP_VARS`` variables, none up to it
-AUTO_MIN_STEP = 0.02
-AUTO_MIN_STEP_VARS = 300
+#: ``vanish_rate="auto"``: always recombine beyond this many variables, adapt up to it
+AUTO_VANISH_VARS = 300
 
 
-def auto_min_step(n_var: int) -> float:
-    """The ``min_step="auto"`` rule: ``0.02`` if ``n_var > 300`` else ``0`` (off).
+def auto_vanish_rate(n_var: int) -> float | str:
+    """The ``vanish_rate="auto"`` rule: ``1.0`` if ``n_var > 300`` else ``"adaptive"``.
 
-    At 0.01 on the standard suite (at most 30 variables) it won ZDT4 and C1-DTLZ1 but cost
-    DTLZ2, DTLZ5, WFG7 and TNK, and on ``crossing10`` (250 variables) and ``ring_swap6`` (114)
-    it lost; it won the warehouse swaps (380 to 1,900 variables), where 0.02 won more; see
-    :ref:`defaults-min-step`.
+    Beyond 300 variables (the warehouses, whose sources all start from one prioritized plan)
+    recombining every vanishing move won; up to 300 it won ZDT4 and C1-DTLZ1 and lost
+    ``ring_swap6``, ``crossing10`` and TNK, so there the colony measures it during the run
+    (:mod:`pymoo_abc.credit`); see :ref:`defaults-min-step`.
     """
     n_var = int(n_var)
     if n_var < 1:
         raise ValueError(f"n_var: expected a positive integer, got {n_var}")
-    return AUTO_MIN_STEP if n_var > AUTO_MIN_STEP_VARS else 0.0
+    return 1.0 if n_var > AUTO_VANISH_VARS else "adaptive"
 
 
 def vanishing_rows(

@@ -201,9 +201,8 @@ def test_amoabc_archive_pruning_option():
             for p in ("auto", "hv", "pcd")}
     assert np.array_equal(runs["auto"].F, runs["hv"].F)
     assert not np.array_equal(runs["hv"].F, runs["pcd"].F)
-    hv = HV(ref_point=np.full(2, 1.1))
     assert len(runs["hv"].F) == len(runs["pcd"].F) == 100
-    assert hv(runs["hv"].F) > hv(runs["pcd"].F)
+    # which keeps more hypervolume of the same set: test_hv_pruning_keeps_more_hypervolume_...
 
 
 def test_quality_floor_on_dtlz2_with_hv_pruning():
@@ -216,3 +215,31 @@ def test_quality_floor_on_dtlz2_with_hv_pruning():
 
     res = minimize(get_problem("dtlz2", n_obj=3), AMOABC(), ("n_eval", 10000), seed=4)
     assert HV(ref_point=np.full(3, 1.1))(res.F) > 0.752
+
+
+def test_would_enter_is_what_add_lets_in():
+    rng = np.random.default_rng(5)
+    arch = ParetoArchive(1000)
+    F0 = rng.random((60, 2))
+    arch.add(Population.new(X=F0, F=F0, CV=np.zeros((60, 1))), F0, F0, np.zeros(60))
+    F = np.vstack([rng.random((40, 2)), arch.F[:3]])  # the last three equal members
+    CV = np.where(rng.random(len(F)) < 0.2, 1.0, 0.0)
+    CV[0] = np.nan
+    enter = arch.would_enter(F, CV)
+    assert not enter[0] and not enter[-3:].any()
+    for i in range(len(F)):  # one at a time, into a copy of the unchanged archive
+        trial = ParetoArchive(1000)
+        trial.add(arch.pop, arch.X, arch.F, arch.CV)
+        new = Population.new(X=F[i:i + 1], F=F[i:i + 1])
+        trial.add(new, F[i:i + 1], F[i:i + 1], CV[i:i + 1])
+        assert enter[i] == any(ind is new[0] for ind in trial.pop)
+
+
+def test_would_enter_while_nothing_feasible_is_archived():
+    arch = ParetoArchive(10)
+    assert arch.would_enter(np.ones((2, 2)), np.array([1.0, np.inf])).tolist() == [True, False]
+    F = np.ones((1, 2))
+    arch.add(Population.new(X=F, F=F), F, F, np.array([2.0]))
+    assert not arch.feasible
+    got = arch.would_enter(np.zeros((3, 2)), np.array([1.0, 2.0, 0.0]))
+    assert got.tolist() == [True, False, True]

@@ -1,4 +1,5 @@
-"""The recombination of vanishing moves (``min_step``, ``guide_crossover``, ``vanish_mutation``)."""
+"""The recombination of vanishing moves (``min_step``, ``vanish_rate``, ``guide_crossover``,
+``vanish_mutation``)."""
 
 import numpy as np
 import pytest
@@ -6,8 +7,9 @@ from pymoo.optimize import minimize
 from pymoo.problems import get_problem
 
 from pymoo_abc import AMOABC
+from pymoo_abc.credit import DECAY, P_MIN, OperatorCredit
 from pymoo_abc.mutation import FINE_MUTATION
-from pymoo_abc.recombination import AUTO_MIN_STEP, auto_min_step, recombine, vanishing_rows
+from pymoo_abc.recombination import AUTO_VANISH_VARS, auto_vanish_rate, recombine, vanishing_rows
 
 
 def wide_zdt1():
@@ -32,11 +34,12 @@ def asks(problem, n_eval=4000, seed=1, **kw):
 # ---------------------------------------------------------------- functions
 
 
-def test_auto_min_step_is_off_up_to_300_variables():
-    assert auto_min_step(1) == auto_min_step(300) == 0.0
-    assert auto_min_step(301) == auto_min_step(5000) == AUTO_MIN_STEP == 0.02
+def test_auto_vanish_rate_adapts_up_to_300_variables():
+    assert auto_vanish_rate(1) == auto_vanish_rate(300) == "adaptive"
+    assert auto_vanish_rate(301) == auto_vanish_rate(5000) == 1.0
+    assert AUTO_VANISH_VARS == 300
     with pytest.raises(ValueError, match="n_var: expected a positive integer, got 0"):
-        auto_min_step(0)
+        auto_vanish_rate(0)
 
 
 def test_vanishing_rows_measure_each_step_against_its_own_range():
@@ -68,20 +71,24 @@ def test_recombine_takes_each_entry_from_the_guide_or_the_candidate():
 
 def test_defaults():
     algo = AMOABC()
-    assert algo.min_step == "auto" and algo.guide_crossover == 0.8
-    assert algo.vanish_mutation is FINE_MUTATION
+    assert algo.min_step == 0.02 and algo.guide_crossover == 0.8
+    assert algo.vanish_rate == "auto" and algo.vanish_mutation is FINE_MUTATION
     algo.setup(get_problem("zdt1"), termination=("n_eval", 200), seed=1)
-    assert algo.min_step_ == 0.0
+    assert algo.vanish_rate_ == "adaptive" and isinstance(algo.vanish_credit, OperatorCredit)
     algo = AMOABC()
     algo.setup(get_problem("zdt1", n_var=301), termination=("n_eval", 200), seed=1)
-    assert algo.min_step_ == 0.02
+    assert algo.vanish_rate_ == 1.0 and algo.vanish_credit is None
 
 
 @pytest.mark.parametrize("kw, match", [
-    ({"min_step": "always"}, "min_step must be a finite number >= 0 and <= 1 or 'auto'"),
+    ({"min_step": "auto"}, "min_step must be a finite number >= 0 and <= 1"),
     ({"min_step": -0.1}, "min_step must be"),
     ({"min_step": float("nan")}, "min_step must be"),
     ({"guide_crossover": 1.5}, "guide_crossover must be"),
+    ({"vanish_rate": "always"},
+     "vanish_rate must be a finite number >= 0 and <= 1, 'adaptive' or 'auto', got 'always'"),
+    ({"vanish_rate": 1.5}, "vanish_rate must be"),
+    ({"vanish_rate": float("nan")}, "vanish_rate must be"),
     ({"vanish_mutation": "pm"}, "vanish_mutation must be a pymoo Mutation or None"),
 ])
 def test_bad_values_name_the_parameter(kw, match):
@@ -89,12 +96,22 @@ def test_bad_values_name_the_parameter(kw, match):
         AMOABC(**kw)
 
 
-def test_up_to_300_variables_the_default_is_the_algorithm_without_it():
+def test_rate_0_or_min_step_0_is_the_algorithm_without_it_draw_for_draw():
     def F(**kw):
         return minimize(get_problem("zdt1"), AMOABC(**kw), ("n_eval", 2000), seed=3).F
 
-    assert np.array_equal(F(), F(min_step=0))
-    assert not np.array_equal(F(), F(min_step=0.01))
+    off = F(min_step=0)
+    assert np.array_equal(F(vanish_rate=0), off)
+    assert not np.array_equal(F(), off)
+
+
+def test_beyond_300_variables_the_default_recombines_every_vanishing_move():
+    def F(**kw):
+        problem = get_problem("zdt1", n_var=301)
+        return minimize(problem, AMOABC(**kw), ("n_eval", 1500), seed=3).F
+
+    assert np.array_equal(F(), F(vanish_rate=1.0))
+    assert not np.array_equal(F(), F(vanish_rate="adaptive"))
 
 
 # ---------------------------------------------------------------- behaviour
@@ -104,7 +121,7 @@ def test_exactly_the_vanishing_moves_are_mutated(recording_mutation):
     spy = recording_mutation()
     seen = 0
     for phase, parents, _archive, X in asks(wide_zdt1(), min_step=0.01, guide_crossover=0.0,
-                                            vanish_mutation=spy):
+                                            vanish_mutation=spy, vanish_rate=1.0):
         if phase == "scout":
             continue
         p = wide_zdt1()
@@ -128,7 +145,8 @@ def copies_of_archive_members(**kw):
 
 
 def test_a_full_crossover_copies_the_guide():
-    on, off = copies_of_archive_members(min_step=0.01), copies_of_archive_members(min_step=0)
+    on = copies_of_archive_members(min_step=0.01, vanish_rate=1.0)
+    off = copies_of_archive_members(min_step=0)
     assert on > 100 and on > 3 * off  # 308 and 45 measured
 
 
@@ -138,3 +156,45 @@ def test_reproducible_from_the_seed():
 
     a = F(4)
     assert np.array_equal(a, F(4)) and not np.array_equal(a, F(5))
+
+
+# ---------------------------------------------------------------- vanish_rate
+
+
+def test_a_rate_recombines_that_share_of_the_vanishing_moves(recording_mutation):
+    spy, vanishing, mutated = recording_mutation(), 0, 0
+    for phase, parents, _archive, X in asks(wide_zdt1(), min_step=0.01, guide_crossover=0.0,
+                                            vanish_mutation=spy, vanish_rate=0.3):
+        if phase != "scout":
+            p = wide_zdt1()
+            vanishing += len(vanishing_rows(X, parents, p.xl, p.xu, 0.01))
+    # with no crossover and a mutation that changes nothing, a recombined row still vanishes
+    mutated = sum(len(c) for c in spy.calls)
+    assert vanishing > 250 and abs(mutated / vanishing - 0.3) < 4 * (0.21 / vanishing) ** 0.5
+
+
+def test_adaptive_recombines_the_drawn_arm_and_credits_every_vanishing_candidate(
+    recording_mutation,
+):
+    problem, spy = get_problem("zdt4"), recording_mutation()
+    algo = AMOABC(mutation=None, vanish_rate="adaptive", vanish_mutation=spy)
+    algo.setup(problem, termination=("n_eval", 3000), seed=2)
+    checked = 0
+    while algo.has_next():
+        pop = algo.ask()
+        vanish = algo._vanish
+        algo.evaluator.eval(problem, pop)
+        before = algo.vanish_credit.count.sum() if algo.vanish_credit is not None else 0.0
+        algo.tell(infills=pop)
+        if vanish is None or len(vanish[0]) == 0:
+            continue
+        rows, arm = vanish
+        if arm.any():
+            assert np.array_equal(spy.calls.pop(0), pop.get("X")[rows[arm]])
+        checked += 1
+        after = algo.vanish_credit.count.sum()
+        # every vanishing row counted, then the cycle's decay if the batch ended a cycle
+        counted = before + len(rows)
+        assert np.isclose(after, counted) or np.isclose(after, counted * DECAY)
+    assert checked > 20
+    assert P_MIN <= algo.vanish_credit.p <= 1 - P_MIN and algo.vanish_credit.p != 0.5

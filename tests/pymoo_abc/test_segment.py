@@ -218,7 +218,8 @@ def test_no_null_moves_when_sources_are_copies():
     X[:, :2] = np.linspace(0.1, 0.5, 20)[:, None]  # the sources differ in 2 variables only
     nulls = []
     for seed in range(1, 6):
-        algo = AMOABC(n_sources=20, sampling=X, n_initial=20, dim_rate=0.0, guidance=0.0)
+        algo = AMOABC(n_sources=20, sampling=X, n_initial=20, dim_rate=0.0, guidance=0.0,
+                      min_step=0)  # the moves themselves, not their recombination
         algo.setup(TwoSpheres(), seed=seed)
         algo.next()  # the initial sample becomes the sources
         V = algo._neighbours(np.arange(20))

@@ -79,8 +79,11 @@ def test_reproducible_from_the_seed():
 
 
 def phases(problem, n_eval=1500, seed=1, **kw):
-    """Run by ask/tell; yield (phase, parents, asked X, sources before, memory before, algo)."""
-    algo = AMOABC(waggle=True, **kw)
+    """Run by ask/tell; yield (phase, parents, asked X, sources before, memory before, algo).
+
+    ``min_step=0``: the moves as made, no vanishing move recombined.
+    """
+    algo = AMOABC(waggle=True, min_step=0, **kw)
     algo.setup(problem, termination=("n_eval", n_eval), seed=seed)
     while algo.has_next():
         init, phase = algo.waggle_sign is None, algo.phase
