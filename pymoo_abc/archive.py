@@ -14,9 +14,13 @@ Every evaluated batch is merged into the archive (:func:`update_archive`):
    SMS-EMOA's survival does: contributions by moocore's ``hv_contributions`` (the HV backend
    pymoo installs; O(n log n) in 2-D and 3-D) in the archive's normalised objective space
    against the reference point :data:`HV_REFERENCE` (1.1, the point of the normalised HV
-   the benchmarks report). For four or more objectives, where exact contributions are
-   costly, the default is pymoo's 2-nearest-neighbour pruning (``"2nn"``); pymoo's other
-   iterative crowding measures (the wrappers of
+   the benchmarks report); in 3-D every removal recomputes them all, by moocore's C function
+   called on one buffer whose leading rows are the survivors (:class:`_ContributionKernel`,
+   which skips the public wrapper's per-call conversions and checks, the larger part of the
+   cost on an archive of a hundred points), in 2-D only the two neighbours' are recomputed.
+   For four or more objectives, where exact contributions are costly, the default is
+   pymoo's 2-nearest-neighbour pruning (``"2nn"``); pymoo's other iterative crowding measures
+   (the wrappers of
    ``pymoo.operators.survival.rank_and_crowding.metrics``, ``do(F, n_remove=...)``) can be
    chosen by label. Extremes (each objective's minimum) are always kept. The measures get a
    normalised copy of ``F`` with constant columns removed, so ties on an objective's maximum
@@ -34,8 +38,8 @@ from __future__ import annotations
 import functools
 from typing import Any
 
+import moocore
 import numpy as np
-from moocore import hv_contributions
 from pymoo.core.population import Population
 from pymoo.functions import load_function
 from pymoo.operators.survival.rank_and_crowding.metrics import (
@@ -108,12 +112,64 @@ def hv_prune(Fn: np.ndarray, n_keep: int, ref: float = HV_REFERENCE) -> np.ndarr
     if Fn.shape[1] == 2:
         return _hv_prune_2d(Fn, n_keep, float(ref), protected)
     alive = np.arange(len(Fn))
-    ref_point = np.full(Fn.shape[1], float(ref))
-    while len(alive) > n_keep:
-        c = hv_contributions(Fn[alive], ref=ref_point)
-        c[protected[alive]] = np.inf
-        alive = np.delete(alive, int(np.argmin(c)))
-    return alive
+    if len(alive) <= n_keep:
+        return alive
+    # the survivors stay in the leading rows of one buffer, in their original order, so every
+    # round hands the contribution kernel the same array as ``Fn[alive]`` would be
+    points = np.array(Fn, dtype=float, order="C")
+    fixed = protected.copy()
+    contributions = _ContributionKernel(points, float(ref))
+    for m in range(len(points), n_keep, -1):
+        c = contributions(m)
+        c[fixed[:m]] = np.inf
+        k = int(np.argmin(c))
+        points[k : m - 1] = points[k + 1 : m]
+        fixed[k : m - 1] = fixed[k + 1 : m]
+        alive[k : m - 1] = alive[k + 1 : m]
+    return alive[:n_keep].copy()
+
+
+class _ContributionKernel:
+    """moocore's ``hv_contributions`` of the leading rows of one fixed buffer, called cheaply.
+
+    ``kernel(m)`` gives the contributions of ``points[:m]`` against the reference point
+    ``(ref, ..., ref)``: the values of ``moocore.hv_contributions(points[:m], ref=...)``, from
+    the same C function (``ignore_dominated=True``, moocore's default). The public wrapper
+    converts and checks its arguments on every call, which cost about as much as the
+    computation itself on an archive of a hundred points (a prune calls it once per removal);
+    here the buffers are wrapped once. Falls back to the public function when moocore's
+    compiled module cannot be reached.
+
+    Parameters
+    ----------
+    points : ndarray, shape (n, n_obj)
+        C-contiguous float64 buffer; may be modified between calls (its rows, not its address).
+    ref : float
+        Reference point, the same in every objective.
+    """
+
+    def __init__(self, points: np.ndarray, ref: float) -> None:
+        self.points = points
+        self.ref = np.full(points.shape[1], ref)
+        self.out = np.zeros(len(points))
+        try:
+            from moocore._libmoocore import ffi, lib
+
+            self._call = functools.partial(
+                lib.hv_contributions,
+                ffi.from_buffer("double []", self.out),
+                ffi.from_buffer("double []", points),
+            )
+            self._tail = (points.shape[1], ffi.from_buffer("double []", self.ref), True)
+        except (ImportError, AttributeError, TypeError):  # pragma: no cover - moocore changed
+            self._call = None
+
+    def __call__(self, m: int) -> np.ndarray:
+        """Contributions of ``points[:m]`` (a fresh array of length ``m``)."""
+        if self._call is None:  # pragma: no cover - moocore changed
+            return moocore.hv_contributions(self.points[:m], ref=self.ref)
+        self._call(m, *self._tail)
+        return self.out[:m].copy()
 
 
 def _hv_prune_2d(Fn: np.ndarray, n_keep: int, ref: float, protected: np.ndarray) -> np.ndarray:

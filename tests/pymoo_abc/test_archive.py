@@ -141,6 +141,53 @@ def test_hv_prune_removes_the_least_contributor_each_time(m, seed):
     assert hv_prune(Fn, 6).tolist() == sorted(alive)
 
 
+def _plane_front(n, seed):
+    """Distinct points of the integer plane ``x + y + z = 12``: many equal contributions."""
+    grid = np.array([(x, y, 12 - x - y) for x in range(13) for y in range(13 - x)], dtype=float)
+    rows = np.random.default_rng(seed).permutation(len(grid))[:n]
+    return grid[rows] / 12.0
+
+
+def _hv_prune_reference(Fn, n_keep):
+    """The straightforward loop: moocore's public ``hv_contributions`` of the survivors."""
+    from moocore import hv_contributions
+
+    protected = np.zeros(len(Fn), dtype=bool)
+    protected[np.argmin(Fn, axis=0)] = True
+    alive = np.arange(len(Fn))
+    while len(alive) > n_keep:
+        c = hv_contributions(Fn[alive], ref=np.full(Fn.shape[1], HV_REFERENCE))
+        c[protected[alive]] = np.inf
+        alive = np.delete(alive, int(np.argmin(c)))
+    return alive
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_contribution_kernel_gives_moocores_values(seed):
+    from moocore import hv_contributions
+
+    from pymoo_abc.archive import _ContributionKernel
+
+    F = _plane_front(40, seed) if seed % 2 else _front(40, 3, seed)
+    points = F.copy()
+    kernel = _ContributionKernel(points, HV_REFERENCE)
+    for m in (40, 17, 3, 1):
+        want = hv_contributions(points[:m], ref=np.full(3, HV_REFERENCE))
+        assert np.array_equal(kernel(m), want)
+    points[:5] = points[5:10]  # the buffer's rows may change between calls
+    want = hv_contributions(points[:20], ref=np.full(3, HV_REFERENCE))
+    assert np.array_equal(kernel(20), want)
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_hv_prune_3d_equals_the_straightforward_loop(seed):
+    # ties (equal contributions on the plane) are broken by the first survivor, as argmin does
+    F = _plane_front(60, seed) if seed % 2 else _front(60, 3, seed)
+    Fn = (F - F.min(axis=0)) / (F.max(axis=0) - F.min(axis=0))
+    for n_keep in (3, 20, 59, 60):
+        assert np.array_equal(hv_prune(Fn, n_keep), _hv_prune_reference(Fn, n_keep))
+
+
 @pytest.mark.parametrize("m", [2, 3])
 def test_hv_pruning_keeps_more_hypervolume_than_crowding(m):
     F = _front(150, m, 7)
