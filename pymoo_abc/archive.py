@@ -316,14 +316,13 @@ class ParetoArchive:
         if len(rows) == 0:
             return self
         # candidates weakly dominated by (or equal to) an archive member cannot enter;
-        # ge[a, r]: candidate r weakly dominates archive member a (kept for the last step)
+        # ge[a, r]: entering candidate r weakly dominates archive member a (for the last step)
         le = _weakly_dominates(self.F, F[rows])
-        ge = _weakly_dominates(F[rows], self.F).T
-        enter = ~le.any(axis=0)
-        rows, ge = rows[enter], ge[:, enter]
+        rows = rows[~le.any(axis=0)]
         if len(rows) == 0:
             return self
         C = F[rows]
+        ge = _weakly_dominates(C, self.F).T
         # among the candidates, drop the dominated ones and all but the first of equal ones
         le = _weakly_dominates(C)  # le[i, j]: i weakly dominates j; equal when le & le.T
         order = np.arange(len(C))

@@ -97,7 +97,10 @@ def live_dims(
 
 def _redraw_dead(dim: np.ndarray, live: np.ndarray, random_state: np.random.Generator):
     """``dim`` with each entry that is not live replaced by a uniform live one of its row."""
-    dead = ~live[np.arange(len(dim)), dim] & live.any(axis=1)
+    hit = live[np.arange(len(dim)), dim]
+    if hit.all():
+        return dim
+    dead = ~hit & live.any(axis=1)
     if not dead.any():
         return dim
     redo = np.flatnonzero(dead)
@@ -137,13 +140,17 @@ def segment_mask(
     # the whole vector would be the donor itself, not a mix: drop its first or last variable
     whole = (s == 0) & (e == n_var)
     first = random_state.random(n) < 0.5
-    s = np.where(whole & first, 1, s)
-    e = np.where(whole & ~first, n_var - 1, e)
+    if whole.any():
+        s[whole & first] = 1
+        e[whole & ~first] = n_var - 1
     j = np.arange(n_var)
     mask = (j >= s[:, None]) & (j < e[:, None])
     if live is None:
         return mask
-    dead = ~np.any(mask & live, axis=1) & live.any(axis=1)
+    hit = (mask & live).any(axis=1)
+    if hit.all():
+        return mask
+    dead = ~hit & live.any(axis=1)
     if not dead.any():
         return mask
     redo = np.flatnonzero(dead)

@@ -68,6 +68,8 @@ def mark_invalid(F: Any, CV: Any) -> tuple[np.ndarray, np.ndarray]:
     """
     F = np.atleast_2d(np.asarray(F, dtype=float))
     CV = np.ravel(np.asarray(CV, dtype=float))
+    if np.isfinite(F).all() and np.isfinite(CV).all():  # the usual case, in two passes
+        return F, CV
     bad = ~np.isfinite(F).all(axis=1) | ~np.isfinite(CV)
     if not bad.any():
         return F, CV
