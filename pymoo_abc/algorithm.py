@@ -683,12 +683,13 @@ class AMOABC(Algorithm):
         n, n_var = len(rows), X.shape[1]
         phi = np.broadcast_to(self.phi(self, (n, n_var)), (n, n_var))[:, :1]
         g = guide[rows] if guide is not None and self.segment_guidance > 0 else None
-        mask = segment_mask(n, n_var, rng, live_dims(X[rows], partner[rows], g))
+        Xr, Pr = X[rows], partner[rows]
+        mask = segment_mask(n, n_var, rng, live_dims(Xr, Pr, g))
         psi = None
         if g is not None:
             psi = rng.uniform(0.0, self.segment_guidance, size=(n, 1))
         V = V.copy()
-        V[rows] = neighbour_move(X[rows], partner[rows], phi, mask, g, psi)
+        V[rows] = neighbour_move(Xr, Pr, phi, mask, g, psi)
         return V
 
     def _waggle_moves(self, V, parents, partner, phi, guide, psi) -> np.ndarray:

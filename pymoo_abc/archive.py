@@ -122,7 +122,7 @@ def hv_prune(Fn: np.ndarray, n_keep: int, ref: float = HV_REFERENCE) -> np.ndarr
     for m in range(len(points), n_keep, -1):
         c = contributions(m)
         c[fixed[:m]] = np.inf
-        k = int(np.argmin(c))
+        k = int(c.argmin())
         points[k : m - 1] = points[k + 1 : m]
         fixed[k : m - 1] = fixed[k + 1 : m]
         alive[k : m - 1] = alive[k + 1 : m]
@@ -165,11 +165,11 @@ class _ContributionKernel:
             self._call = None
 
     def __call__(self, m: int) -> np.ndarray:
-        """Contributions of ``points[:m]`` (a fresh array of length ``m``)."""
+        """Contributions of ``points[:m]``: a view of the kernel's output, valid until next call."""
         if self._call is None:  # pragma: no cover - moocore changed
             return moocore.hv_contributions(self.points[:m], ref=self.ref)
         self._call(m, *self._tail)
-        return self.out[:m].copy()
+        return self.out[:m]
 
 
 def _hv_prune_2d(Fn: np.ndarray, n_keep: int, ref: float, protected: np.ndarray) -> np.ndarray:
@@ -196,7 +196,7 @@ def _hv_prune_2d(Fn: np.ndarray, n_keep: int, ref: float, protected: np.ndarray)
         return (x_next - x[i]) * (y_prev - y[i])
 
     for _ in range(n - n_keep):
-        k = int(np.argmin(c))
+        k = int(c.argmin())
         c[k] = np.inf  # removed: never the minimum again
         p, q = prev[k], nxt[k]
         if p >= 0:

@@ -91,7 +91,7 @@ def roulette(fitness: np.ndarray, n: int, random_state: np.random.Generator) -> 
     ndarray of int, shape (n,)
     """
     fitness = np.ravel(fitness).astype(float)
-    if len(fitness) == 0 or not np.all(np.isfinite(fitness)) or np.any(fitness < 0):
+    if len(fitness) == 0 or not np.isfinite(fitness).all() or (fitness < 0).any():
         raise ValueError("fitness: roulette needs finite, non-negative fitness values")
     cum = np.cumsum(fitness)
     if cum[-1] <= 0:

@@ -174,6 +174,7 @@ def test_contribution_kernel_gives_moocores_values(seed):
     for m in (40, 17, 3, 1):
         want = hv_contributions(points[:m], ref=np.full(3, HV_REFERENCE))
         assert np.array_equal(kernel(m), want)
+        kernel(m)[:] = -1.0  # a caller may write into the view: the next call starts afresh
     points[:5] = points[5:10]  # the buffer's rows may change between calls
     want = hv_contributions(points[:20], ref=np.full(3, HV_REFERENCE))
     assert np.array_equal(kernel(20), want)
