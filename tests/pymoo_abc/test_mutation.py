@@ -177,3 +177,35 @@ def test_other_operators_keep_a_call_each(recording_mutation):
     mixed = (PM(prob=1.0, eta=20), PM(prob=1.0, eta=1, prob_var=0.5))
     a = mutate_rows(mixed, problem, X, np.random.default_rng(1))
     assert np.mean(a != X) > 0.1  # prob_var 0.5 honoured on its rows (1/30 elsewhere)
+
+
+@pytest.mark.parametrize("seed", range(60))
+def test_polynomial_mutation_is_pymoos_mut_pm_bit_for_bit(seed):
+    # random shapes, per-row eta, fixed variables (xl == xu), values on and outside the bounds
+    # (NaN from pymoo's formula where it leaves them), at_least_once both ways
+    from pymoo.operators.mutation.pm import mut_pm
+
+    from pymoo_abc.mutation import polynomial_mutation
+
+    rng = np.random.default_rng(seed)
+    n, n_var = int(rng.integers(1, 30)), int(rng.integers(1, 15))
+    xl = rng.normal(size=n_var)
+    xu = xl + rng.random(n_var) * 3
+    fixed = rng.random(n_var) < 0.2
+    xu[fixed] = xl[fixed]
+    X = xl + rng.random((n, n_var)) * (xu - xl)
+    if seed % 3 == 0:
+        X[rng.random(X.shape) < 0.3] = xl[0]
+    if seed % 7 == 0:
+        X = np.broadcast_to(xu, X.shape).copy()
+    eta = rng.choice([1.0, 20.0, 5.5], size=n)
+    prob = np.full(n, rng.choice([0.1, 0.5, 1.0]))
+    at_least_once = bool(seed % 2)
+    with np.errstate(invalid="ignore"):
+        want = mut_pm(X.copy(), xl, xu, eta, prob, at_least_once,
+                      random_state=np.random.default_rng(seed))
+    before = X.copy()
+    got = polynomial_mutation(X, xl, xu, eta, prob, at_least_once, np.random.default_rng(seed))
+    assert np.array_equal(X, before)
+    assert np.array_equal(got, want, equal_nan=True)
+    assert np.array_equal(np.signbit(got), np.signbit(want))
