@@ -117,16 +117,18 @@ def hv_prune(Fn: np.ndarray, n_keep: int, ref: float = HV_REFERENCE) -> np.ndarr
     # the survivors stay in the leading rows of one buffer, in their original order, so every
     # round hands the contribution kernel the same array as ``Fn[alive]`` would be
     points = np.array(Fn, dtype=float, order="C")
-    fixed = protected.copy()
     contributions = _ContributionKernel(points, float(ref))
+    survivors = alive.tolist()
+    fixed = np.flatnonzero(protected).tolist()  # buffer rows of the protected extremes
     for m in range(len(points), n_keep, -1):
         c = contributions(m)
-        c[fixed[:m]] = np.inf
+        for row in fixed:
+            c[row] = np.inf
         k = int(c.argmin())
         points[k : m - 1] = points[k + 1 : m]
-        fixed[k : m - 1] = fixed[k + 1 : m]
-        alive[k : m - 1] = alive[k + 1 : m]
-    return alive[:n_keep].copy()
+        del survivors[k]
+        fixed = [row - (row > k) for row in fixed if row != k]
+    return np.array(survivors, dtype=alive.dtype)
 
 
 class _ContributionKernel:

@@ -21,8 +21,8 @@ lowest fitness in both modes.
 
 from __future__ import annotations
 
+import moocore
 import numpy as np
-from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 
 from pymoo_abc.violation import mark_invalid
 
@@ -59,10 +59,11 @@ def pareto_rank(F: np.ndarray, CV: np.ndarray) -> np.ndarray:
     feas = np.flatnonzero(CV <= 0)
     n_fronts = 0
     if len(feas):
-        fronts = NonDominatedSorting().do(F[feas])
-        for k, front in enumerate(fronts):
-            rank[feas[front]] = k
-        n_fronts = len(fronts)
+        # moocore's Pareto ranks: the fronts of pymoo's NonDominatedSorting (which calls it),
+        # without building them
+        ranks = moocore.pareto_rank(F[feas])
+        rank[feas] = ranks
+        n_fronts = int(ranks.max()) + 1
     infeas = np.flatnonzero(CV > 0)
     if len(infeas):
         rank[infeas] = n_fronts + _cv_rank(CV[infeas])

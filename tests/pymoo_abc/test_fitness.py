@@ -44,3 +44,22 @@ def test_weighted_fitness_infeasible_below_feasible():
     assert np.allclose(fit[:2], [1.0, 0.25])  # Eq. 5
     assert fit[2] < fit[1] and fit[3] < fit[2]
     assert np.all(weighted_fitness(np.zeros(2), np.array([1.0, 2.0])) > 0)
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_pareto_rank_is_the_front_index_of_pymoos_sorting(seed):
+    # a coarse grid: duplicates and ties; infeasible rows ranked after every front
+    from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
+
+    rng = np.random.default_rng(seed)
+    n, m = int(rng.integers(1, 40)), int(rng.integers(1, 4))
+    F = rng.integers(0, 4, size=(n, m)).astype(float)
+    CV = np.where(rng.random(n) < 0.3, rng.integers(1, 3, size=n), 0).astype(float)
+    feas = np.flatnonzero(CV <= 0)
+    want = np.empty(n, dtype=int)
+    fronts = NonDominatedSorting().do(F[feas]) if len(feas) else []
+    for k, front in enumerate(fronts):
+        want[feas[front]] = k
+    infeas = np.flatnonzero(CV > 0)
+    want[infeas] = len(fronts) + np.unique(CV[infeas], return_inverse=True)[1]
+    assert np.array_equal(pareto_rank(F, CV), want)
