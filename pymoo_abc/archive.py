@@ -140,7 +140,8 @@ class _ContributionKernel:
     converts and checks its arguments on every call, which cost about as much as the
     computation itself on an archive of a hundred points (a prune calls it once per removal);
     here the buffers are wrapped once. Falls back to the public function when moocore's
-    compiled module cannot be reached.
+    compiled module cannot be reached or does not give the public function's values on a
+    probe set (:func:`_moocore_library`, checked once per process).
 
     Parameters
     ----------
@@ -154,17 +155,16 @@ class _ContributionKernel:
         self.points = points
         self.ref = np.full(points.shape[1], ref)
         self.out = np.zeros(len(points))
-        try:
-            from moocore._libmoocore import ffi, lib
-
+        library = _moocore_library()
+        self._call = None
+        if library is not None:
+            ffi, lib = library
             self._call = functools.partial(
                 lib.hv_contributions,
                 ffi.from_buffer("double []", self.out),
                 ffi.from_buffer("double []", points),
             )
             self._tail = (points.shape[1], ffi.from_buffer("double []", self.ref), True)
-        except (ImportError, AttributeError, TypeError):  # pragma: no cover - moocore changed
-            self._call = None
 
     def __call__(self, m: int) -> np.ndarray:
         """Contributions of ``points[:m]``: a view of the kernel's output, valid until next call."""
@@ -172,6 +172,44 @@ class _ContributionKernel:
             return moocore.hv_contributions(self.points[:m], ref=self.ref)
         self._call(m, *self._tail)
         return self.out[:m]
+
+
+@functools.cache
+def _moocore_library() -> tuple[Any, Any] | None:
+    """moocore's compiled module ``(ffi, lib)``, if its ``hv_contributions`` works as assumed.
+
+    The direct call of :class:`_ContributionKernel` relies on moocore's private module and the
+    C signature ``(hvc, points, n, dim, ref, ignore_dominated)``; both are checked here, once,
+    on a probe set with a dominated point and a duplicate, against the public function.
+    """
+    try:
+        from moocore._libmoocore import ffi, lib
+
+        probe = np.array(
+            [
+                [0.1, 0.5, 0.7],
+                [0.5, 0.1, 0.3],
+                [0.3, 0.3, 0.3],
+                [0.7, 0.6, 0.05],
+                [0.4, 0.4, 0.4],
+                [0.3, 0.3, 0.3],
+            ]
+        )
+        ref = np.full(3, HV_REFERENCE)
+        out = np.full(len(probe), np.nan)
+        lib.hv_contributions(
+            ffi.from_buffer("double []", out),
+            ffi.from_buffer("double []", probe.copy()),
+            len(probe),
+            probe.shape[1],
+            ffi.from_buffer("double []", ref),
+            True,
+        )
+    except (ImportError, AttributeError, TypeError, ValueError):  # pragma: no cover
+        return None
+    if not np.array_equal(out, moocore.hv_contributions(probe, ref=ref)):  # pragma: no cover
+        return None
+    return ffi, lib
 
 
 def _hv_prune_2d(Fn: np.ndarray, n_keep: int, ref: float, protected: np.ndarray) -> np.ndarray:

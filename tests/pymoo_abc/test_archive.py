@@ -178,6 +178,14 @@ def test_contribution_kernel_gives_moocores_values(seed):
     points[:5] = points[5:10]  # the buffer's rows may change between calls
     want = hv_contributions(points[:20], ref=np.full(3, HV_REFERENCE))
     assert np.array_equal(kernel(20), want)
+    kernel._call = None  # the fallback (moocore's private module unusable): the same values
+    assert np.array_equal(kernel(20), want)
+
+
+def test_moocore_library_is_usable_directly():
+    from pymoo_abc.archive import _moocore_library
+
+    assert _moocore_library() is not None
 
 
 @pytest.mark.parametrize("seed", range(8))
