@@ -57,8 +57,12 @@ def mutate_array(
 
     The same draws and result as pymoo's :meth:`~pymoo.core.mutation.Mutation.do` (the
     operator's ``_do`` on every row, then each row kept mutated with probability ``prob``),
-    at a quarter of its cost on a batch of 25.
+    at a quarter of its cost on a batch of 25; a pymoo polynomial mutation goes through
+    :func:`polynomial_mutation` (the same draws and values, with fewer temporaries).
     """
+    if _same_polynomial((mutation,), problem):
+        pick = np.zeros(len(X), dtype=int)
+        return _polynomial_rows((mutation,), pick, problem, X, random_state)
     Xp = mutation._do(problem, X, random_state=random_state)
     keep = random_state.random(size=len(X)) <= get(mutation.prob, size=len(X))
     return np.where(keep[:, None], Xp, X)
