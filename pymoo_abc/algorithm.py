@@ -30,8 +30,9 @@ default), whose steps are scaled by the bounds instead and so do not vanish; the
 candidate is judged like any other.
 
 A move *vanishes* when it changed no variable by ``min_step`` of its range (2 %): its
-candidate may then be recombined with its guide, each variable taken from the guide with
-probability ``guide_crossover``, and mutated by ``vanish_mutation``
+candidate may then be recombined with its guide (while nothing feasible is archived, with its
+move's partner source: every guide would be the one least infeasible solution), each variable
+taken from it with probability ``guide_crossover``, and mutated by ``vanish_mutation``
 (:mod:`pymoo_abc.recombination`), which gathers into one candidate what different sources
 improved and takes steps that do not shrink with the colony. A share ``vanish_rate`` of the
 vanishing moves is recombined; by default all of them beyond 300 variables, and up to 300 a
@@ -316,8 +317,9 @@ class AMOABC(Algorithm):
         warehouses against 0.01, and, adapted, ZDT4 and C1-DTLZ1 against 0.01
         (:ref:`measured <defaults-min-step>`).
     guide_crossover : float
-        Probability that a vanishing candidate takes each variable from its guide. Default
-        0.8; 0.5 gained less on ``warehouse_swap100`` and 0 nothing
+        Probability that a vanishing candidate takes each variable from its guide (while
+        nothing feasible is archived, from its move's partner source instead). Default 0.8;
+        0.5 gained less on ``warehouse_swap100`` and 0 nothing
         (:ref:`measured <defaults-min-step>`).
     vanish_mutation : Mutation or None
         Applied to the recombined candidates (``None``: none). Default
@@ -672,7 +674,10 @@ class AMOABC(Algorithm):
             V = self._waggle_moves(V, parents, partner, phi, guide, psi)
         V = repair_bounds(V, X, self.xl, self.xu, self.repair, rng)
         if self.min_step > 0 and self.vanish_rate_ != 0 and guide is not None:
-            V = self._recombine_vanishing(V, X, guide)
+            # while nothing feasible is archived every guide is the one least infeasible
+            # solution, and recombining with it would gather the colony onto it
+            mate = guide if self.pareto_archive.feasible else partner
+            V = self._recombine_vanishing(V, X, mate)
         if self.mutation:
             V = self._mutate(V, parents)
         return V
@@ -690,7 +695,7 @@ class AMOABC(Algorithm):
         return V
 
     def _recombine_vanishing(self, V: np.ndarray, X: np.ndarray, guide: np.ndarray) -> np.ndarray:
-        """Recombine with their guides, then mutate, the rows of ``V`` whose move vanished.
+        """Recombine with ``guide``, then mutate, the rows of ``V`` whose move vanished.
 
         Draws no random number while no move vanishes.
         """

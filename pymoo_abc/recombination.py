@@ -6,7 +6,10 @@ that could matter: in a probe on ``warehouse_swap100``, whose sources all start 
 perturbations of one prioritized plan, half of the candidates differed from their source by
 less than 0.2 % of a variable's range. Such a move *vanishes* (:func:`vanishing_rows`): its
 candidate is instead recombined with its guide (:func:`recombine`: each variable from the guide
-with probability ``guide_crossover``, a uniform crossover) and mutated (``vanish_mutation``,
+with probability ``guide_crossover``, a uniform crossover; while nothing feasible has been
+archived, every guide is the one least infeasible solution, so the move's partner source takes
+the guide's place: recombined with that one point, the colony gathered onto it, and MW1 was
+feasible in 6 of 30 seeds instead of 16) and mutated (``vanish_mutation``,
 pymoo's polynomial mutation with index 20 by default). The recombination gathers into one
 candidate the improvements that different sources made to different variables, which the move
 cannot do; the mutation takes steps scaled by the bounds, which do not shrink. How many of the

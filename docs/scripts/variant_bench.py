@@ -34,14 +34,20 @@ VARIANTS = {
     "after3": {"mutate_after": 3},
     "after10": {"mutate_after": 10},
     "always": {"mutate_after": 0},
-    # the recombination of vanishing moves (min_step)
+    # the recombination of vanishing moves (min_step, vanish_rate; "nostep" is the default
+    # before vanish_rate up to 300 variables, "default" beyond)
     "nostep": {"min_step": 0},
-    "step01": {"min_step": 0.01},
-    "step02": {"min_step": 0.02},
-    "cross05": {"min_step": 0.01, "guide_crossover": 0.5},
-    "cross0": {"min_step": 0.01, "guide_crossover": 0.0},
-    "nomut": {"min_step": 0.01, "vanish_mutation": None},
-    "coarsemut": {"min_step": 0.01, "vanish_mutation": COARSE_MUTATION},
+    "step01": {"min_step": 0.01, "vanish_rate": 1.0},
+    "step02": {"min_step": 0.02, "vanish_rate": 1.0},
+    "cross05": {"min_step": 0.01, "guide_crossover": 0.5, "vanish_rate": 1.0},
+    "cross0": {"min_step": 0.01, "guide_crossover": 0.0, "vanish_rate": 1.0},
+    "nomut": {"min_step": 0.01, "vanish_mutation": None, "vanish_rate": 1.0},
+    "coarsemut": {"min_step": 0.01, "vanish_mutation": COARSE_MUTATION, "vanish_rate": 1.0},
+    "adapt": {"vanish_rate": "adaptive"},
+    "adapt01": {"min_step": 0.01, "vanish_rate": "adaptive"},
+    "adapt05": {"min_step": 0.05, "vanish_rate": "adaptive"},
+    "adapt10": {"min_step": 0.1, "vanish_rate": "adaptive"},
+    "adapt20": {"min_step": 0.2, "vanish_rate": "adaptive"},
     # the archive's pruning
     "crowding": {"archive_pruning": "crowding"},
     # the epsilon-constraint schedule

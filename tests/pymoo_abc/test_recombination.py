@@ -3,6 +3,7 @@
 
 import numpy as np
 import pytest
+from pymoo.core.problem import Problem
 from pymoo.optimize import minimize
 from pymoo.problems import get_problem
 
@@ -198,3 +199,40 @@ def test_adaptive_recombines_the_drawn_arm_and_credits_every_vanishing_candidate
         assert np.isclose(after, counted) or np.isclose(after, counted * DECAY)
     assert checked > 20
     assert P_MIN <= algo.vanish_credit.p <= 1 - P_MIN and algo.vanish_credit.p != 0.5
+
+
+class NeverFeasible(Problem):
+    """Two objectives and a constraint no point meets (the violation is 1 everywhere)."""
+
+    def __init__(self):
+        super().__init__(n_var=8, n_obj=2, n_ieq_constr=1, xl=0.0, xu=1.0)
+
+    def _evaluate(self, x, out, *args, **kwargs):
+        out["F"] = np.column_stack([x[:, 0], 1 - x[:, 0]])
+        out["G"] = np.ones((len(x), 1))
+
+
+def test_while_nothing_feasible_is_archived_a_vanishing_move_takes_its_partner(monkeypatch):
+    import pymoo_abc.algorithm as module
+
+    mates = []
+    monkeypatch.setattr(module, "recombine", lambda V, mate, rate, rng: (
+        mates.append(mate.copy()) or recombine(V, mate, rate, rng)))
+    problem = NeverFeasible()
+    algo = AMOABC(mutation=None, vanish_rate=1.0, min_step=0.05)
+    algo.setup(problem, termination=("n_eval", 1500), seed=3)
+    checked = 0
+    while algo.has_next():
+        sources = None if algo.trials is None else algo._X.copy()
+        pop = algo.ask()
+        if mates:
+            assert sources is not None and not algo.pareto_archive.feasible
+            mate = mates.pop()
+            # every mate is a source of the colony; were it the guide, all would be the one
+            # archived (least infeasible) solution
+            assert (mate[:, None, :] == sources[None]).all(axis=2).any(axis=1).all()
+            checked += len(mate)
+            assert not (mate == algo.pareto_archive.X[0]).all() or len(mate) == 1
+        algo.evaluator.eval(problem, pop)
+        algo.tell(infills=pop)
+    assert checked > 100
