@@ -188,32 +188,25 @@ def _check_weights(weights: Any) -> np.ndarray | None:
     return w
 
 
-def _check_rate_or_auto(name: str, value: Any) -> float | str:
-    """``value`` if it is ``"auto"`` or a finite number in [0, 1]; else ``ValueError`` naming it."""
-    if isinstance(value, str):
-        if value != "auto":
-            raise ValueError(
-                f"{name} must be a finite number >= 0 and <= 1 or 'auto', got {value!r}"
-            )
+def _check_rate_or_labels(
+    name: str, value: Any, labels: tuple[str, ...] = ("auto",)
+) -> float | str:
+    """``value`` if it is one of ``labels`` or a finite number in [0, 1]; else ``ValueError``."""
+    if isinstance(value, str) and value in labels:
         return value
-    return check_number(name, value, 0, 1)
+    if not isinstance(value, str):
+        try:
+            return check_number(name, value, 0, 1)
+        except ValueError:
+            pass
+    named = " or ".join(", ".join(repr(label) for label in labels).rsplit(", ", 1))
+    raise ValueError(f"{name} must be a finite number >= 0 and <= 1 or {named}, got {value!r}")
 
 
 def _check_vanish_mutation(mutation: Any) -> Mutation | None:
     if mutation is not None and not isinstance(mutation, Mutation):
         raise ValueError(f"vanish_mutation must be a pymoo Mutation or None, got {mutation!r}")
     return mutation
-
-
-def _check_vanish_rate(value: Any) -> float | str:
-    if isinstance(value, str):
-        if value not in ("auto", "adaptive"):
-            raise ValueError(
-                "vanish_rate must be a finite number >= 0 and <= 1, 'adaptive' or 'auto', "
-                f"got {value!r}"
-            )
-        return value
-    return check_number("vanish_rate", value, 0, 1)
 
 
 def _check_sampling(sampling: Any) -> Sampling | Population | np.ndarray:
@@ -398,7 +391,7 @@ class AMOABC(Algorithm):
         )
         self.phi = get_phi(phi)
         self.weights = _check_weights(weights)
-        self.dim_rate = _check_rate_or_auto("dim_rate", dim_rate)
+        self.dim_rate = _check_rate_or_labels("dim_rate", dim_rate)
         self.dim_rate_ = math.nan if isinstance(self.dim_rate, str) else self.dim_rate
         self.guidance = check_number("guidance", guidance, low=0)
         self.on_tie = check_choice("on_tie", on_tie, TIE_POLICIES)
@@ -417,7 +410,9 @@ class AMOABC(Algorithm):
         self.min_step = check_number("min_step", min_step, 0, 1)
         self.guide_crossover = check_number("guide_crossover", guide_crossover, 0, 1)
         self.vanish_mutation = _check_vanish_mutation(vanish_mutation)
-        self.vanish_rate = _check_vanish_rate(vanish_rate)
+        self.vanish_rate = _check_rate_or_labels(
+            "vanish_rate", vanish_rate, ("adaptive", "auto")
+        )
         self.vanish_rate_: float | str = self.vanish_rate
         self.waggle = check_bool("waggle", waggle)
         self.epsilon_until = check_number("epsilon_until", epsilon_until, 0, 1)

@@ -87,8 +87,10 @@ def test_defaults():
     ({"min_step": float("nan")}, "min_step must be"),
     ({"guide_crossover": 1.5}, "guide_crossover must be"),
     ({"vanish_rate": "always"},
-     "vanish_rate must be a finite number >= 0 and <= 1, 'adaptive' or 'auto', got 'always'"),
-    ({"vanish_rate": 1.5}, "vanish_rate must be"),
+     "vanish_rate must be a finite number >= 0 and <= 1 or 'adaptive' or 'auto', got 'always'"),
+    ({"vanish_rate": 1.5}, "vanish_rate must be .* or 'adaptive' or 'auto', got 1.5"),
+    ({"vanish_rate": None}, "vanish_rate must be .* got None"),
+    ({"vanish_rate": True}, "vanish_rate must be .* got True"),
     ({"vanish_rate": float("nan")}, "vanish_rate must be"),
     ({"vanish_mutation": "pm"}, "vanish_mutation must be a pymoo Mutation or None"),
 ])
