@@ -92,12 +92,13 @@ ALGORITHMS: dict[str, Callable[[Problem], object]] = {
     "AMOABC dim_rate=0.1": lambda p: AMOABC(dim_rate=0.1),
     "AMOABC dim_rate=1/n": lambda p: AMOABC(dim_rate=min(0.1, 1 / p.n_var)),
     "AMOABC dim_rate=2/n": lambda p: AMOABC(dim_rate=min(0.1, 2 / p.n_var)),
-    # diversity mechanisms (defaults: guide="crowding", reseed_after=20, on_tie="keep")
+    # diversity mechanisms (defaults: guide="crowding", reseed_after=10, on_tie="keep")
     "AMOABC previous defaults": lambda p: AMOABC(guide="uniform", reseed_after=None),
     "AMOABC guide=uniform": lambda p: AMOABC(guide="uniform"),
     "AMOABC reseed_after=None": lambda p: AMOABC(reseed_after=None),
     "AMOABC reseed_after=3": lambda p: AMOABC(reseed_after=3),
     "AMOABC reseed_after=5": lambda p: AMOABC(reseed_after=5),
+    "AMOABC reseed_after=20": lambda p: AMOABC(reseed_after=20),
     "AMOABC on_tie=crowding": lambda p: AMOABC(on_tie="crowding"),
     "AMOABC guidance=2.0": lambda p: AMOABC(guidance=2.0),
     "AMOABC-W abc": lambda p: AMOABC(phi="abc", weights=_weights(p)),

@@ -277,8 +277,9 @@ class AMOABC(Algorithm):
     reseed_after : int or None
         Failures in a row after which a source moves onto an archive member drawn like a guide
         (Pareto mode, no evaluation; ``None``: never); scouts then fire only if
-        ``limit < reseed_after``. Default 20, a compromise between the paths' front spread and
-        ZDT4's (:ref:`measured <defaults-reseed-after>`).
+        ``limit < reseed_after``. Default 10: with the adaptive ``vanish_rate`` it raised C2-DTLZ2,
+        WFG4, ``case1`` and ``warehouse_swap20`` against 20 and lost nothing significantly; 5
+        lost TNK (:ref:`measured <defaults-reseed-after>`).
     repair : {"clip", "random", "reflect"}
         How a coordinate that leaves the bounds is brought back. Default ``"clip"``; ``"random"``
         was worse on ZDT1 (:ref:`measured <defaults-repair>`).
@@ -361,7 +362,7 @@ class AMOABC(Algorithm):
         guidance: float = 1.5,
         on_tie: str = "keep",
         guide: str = "crowding",
-        reseed_after: int | None = 20,
+        reseed_after: int | None = 10,
         repair: str = "clip",
         n_initial: int | None = None,
         segment_rate: float = 0.5,

@@ -25,6 +25,9 @@ from pymoo_abc.mutation import COARSE_MUTATION, FINE_MUTATION
 #: argparse type of the counts: an integer >= 1
 POSITIVE = int_between(1)
 
+#: every vanishing move recombined, ``reseed_after=20``: the defaults before ``vanish_rate``
+_ALWAYS20 = {"vanish_rate": 1.0, "reseed_after": 20}
+
 #: name -> AMOABC keyword arguments
 VARIANTS = {
     "none": {"mutation": None},
@@ -34,20 +37,25 @@ VARIANTS = {
     "after3": {"mutate_after": 3},
     "after10": {"mutate_after": 10},
     "always": {"mutate_after": 0},
-    # the recombination of vanishing moves (min_step, vanish_rate; "nostep" is the default
-    # before vanish_rate up to 300 variables, "default" beyond)
+    # the recombination of vanishing moves (min_step, vanish_rate), as measured before
+    # vanish_rate and reseed_after=10 ("nostep20" was the default up to 300 variables)
     "nostep": {"min_step": 0},
-    "step01": {"min_step": 0.01, "vanish_rate": 1.0},
-    "step02": {"min_step": 0.02, "vanish_rate": 1.0},
-    "cross05": {"min_step": 0.01, "guide_crossover": 0.5, "vanish_rate": 1.0},
-    "cross0": {"min_step": 0.01, "guide_crossover": 0.0, "vanish_rate": 1.0},
-    "nomut": {"min_step": 0.01, "vanish_mutation": None, "vanish_rate": 1.0},
-    "coarsemut": {"min_step": 0.01, "vanish_mutation": COARSE_MUTATION, "vanish_rate": 1.0},
-    "adapt": {"vanish_rate": "adaptive"},
-    "adapt01": {"min_step": 0.01, "vanish_rate": "adaptive"},
-    "adapt05": {"min_step": 0.05, "vanish_rate": "adaptive"},
-    "adapt10": {"min_step": 0.1, "vanish_rate": "adaptive"},
-    "adapt20": {"min_step": 0.2, "vanish_rate": "adaptive"},
+    "step01": {**_ALWAYS20, "min_step": 0.01},
+    "step02": {**_ALWAYS20, "min_step": 0.02},
+    "cross05": {**_ALWAYS20, "min_step": 0.01, "guide_crossover": 0.5},
+    "cross0": {**_ALWAYS20, "min_step": 0.01, "guide_crossover": 0.0},
+    "nomut": {**_ALWAYS20, "min_step": 0.01, "vanish_mutation": None},
+    "coarsemut": {**_ALWAYS20, "min_step": 0.01, "vanish_mutation": COARSE_MUTATION},
+    # as measured for vanish_rate, with reseed_after=20 (the default then)
+    "nostep20": {"min_step": 0, "reseed_after": 20},
+    "adapt": {"vanish_rate": "adaptive", "reseed_after": 20},
+    "adapt01": {"min_step": 0.01, "vanish_rate": "adaptive", "reseed_after": 20},
+    "adapt05": {"min_step": 0.05, "vanish_rate": "adaptive", "reseed_after": 20},
+    "adapt10": {"min_step": 0.1, "vanish_rate": "adaptive", "reseed_after": 20},
+    "adapt20": {"min_step": 0.2, "vanish_rate": "adaptive", "reseed_after": 20},
+    # the re-seeding of stagnating sources
+    "reseed5": {"reseed_after": 5},
+    "reseed20": {"reseed_after": 20},
     # the archive's pruning
     "crowding": {"archive_pruning": "crowding"},
     # the epsilon-constraint schedule
