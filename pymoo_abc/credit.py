@@ -102,12 +102,16 @@ class OperatorCredit:
         ``p`` is left as it is while an arm has no use or both means are 0.
         """
         arm = np.asarray(arm, dtype=bool)
-        self.credit += [credit[~arm].sum(), credit[arm].sum()]
-        self.count += [np.count_nonzero(~arm), np.count_nonzero(arm)]
-        if np.all(self.count > 0):
-            mean = self.credit / self.count
-            if mean.sum() > 0:
-                self.p = float(np.clip(mean[1] / mean.sum(), P_MIN, 1 - P_MIN))
+        n1 = int(np.count_nonzero(arm))
+        sums, counts = self.credit, self.count  # scalar updates: this runs once per batch
+        sums[0] += credit[~arm].sum()
+        sums[1] += credit[arm].sum()
+        counts[0] += len(arm) - n1
+        counts[1] += n1
+        if counts[0] > 0 and counts[1] > 0:
+            mean0, mean1 = sums[0] / counts[0], sums[1] / counts[1]
+            if mean0 + mean1 > 0:
+                self.p = min(max(float(mean1 / (mean0 + mean1)), P_MIN), 1 - P_MIN)
 
     def decay(self) -> None:
         """Age the sums by :data:`DECAY` (once per cycle)."""
