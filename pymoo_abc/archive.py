@@ -174,14 +174,32 @@ class _ContributionKernel:
         return self.out[:m]
 
 
+#: moocore releases (major, minor) whose compiled ``hv_contributions`` has the signature that
+#: :class:`_ContributionKernel` calls (checked on 0.2.0, 0.3.0, 0.3.1 and 0.3.2)
+MOOCORE_DIRECT = ((0, 2), (0, 3))
+
+
+def _version(text: str) -> tuple[int, ...]:
+    """``(major, minor)`` of a version string such as ``"0.3.2"`` (``()`` if unreadable)."""
+    try:
+        return tuple(int(part) for part in text.split(".")[:2])
+    except ValueError:
+        return ()
+
+
 @functools.cache
 def _moocore_library() -> tuple[Any, Any] | None:
     """moocore's compiled module ``(ffi, lib)``, if its ``hv_contributions`` works as assumed.
 
     The direct call of :class:`_ContributionKernel` relies on moocore's private module and the
-    C signature ``(hvc, points, n, dim, ref, ignore_dominated)``; both are checked here, once,
-    on a probe set with a dominated point and a duplicate, against the public function.
+    C signature ``(hvc, points, n, dim, ref, ignore_dominated)``. A C function called with
+    another signature may write past its buffers rather than raise, so it is called only on
+    the moocore versions where that signature was checked (:data:`MOOCORE_DIRECT`; 0.1.x has
+    another), and then once more here on a probe set with a dominated point and a duplicate,
+    against the public function. Any other version uses the public function.
     """
+    if _version(moocore.__version__) not in MOOCORE_DIRECT:
+        return None
     try:
         from moocore._libmoocore import ffi, lib
 

@@ -182,10 +182,15 @@ def test_contribution_kernel_gives_moocores_values(seed):
     assert np.array_equal(kernel(20), want)
 
 
-def test_moocore_library_is_usable_directly():
-    from pymoo_abc.archive import _moocore_library
+def test_moocore_library_is_used_directly_only_on_checked_versions():
+    import moocore
 
-    assert _moocore_library() is not None
+    from pymoo_abc.archive import MOOCORE_DIRECT, _moocore_library, _version
+
+    # the versions where the C signature was checked use it (the probe agrees); others never
+    # call it, since a C call with another signature could write past its buffers
+    assert (_moocore_library() is not None) == (_version(moocore.__version__) in MOOCORE_DIRECT)
+    assert _version("0.3.2") == (0, 3) and _version("0.1.10") == (0, 1) and _version("x.y") == ()
 
 
 @pytest.mark.parametrize("seed", range(8))
