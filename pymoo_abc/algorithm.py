@@ -118,6 +118,10 @@ _ALGORITHM_KWARGS = frozenset(inspect.signature(Algorithm.__init__).parameters) 
 EMPLOYED, ONLOOKER, SCOUT = "employed", "onlooker", "scout"
 GUIDES = ("uniform", "crowding")
 
+#: while nothing feasible is archived, the share of the guides drawn from the colony's least
+#: infeasible fifth instead of the one archived point (MW1 feasible in 24 of 30 seeds, not 15)
+INFEASIBLE_SHARE = 0.5
+
 #: ``n_initial=None``: the initial sample holds this many solutions per food source
 INITIAL_PER_SOURCE = 4
 
@@ -642,11 +646,28 @@ class AMOABC(Algorithm):
             A = self.pareto_archive.X
             if len(A) == 0:
                 return None
+            if not self.pareto_archive.feasible:
+                return self._infeasible_guides(n, A[0])
             if self.guide == "crowding" and self.pareto_archive.feasible:
                 return A[self.random_state.choice(len(A), size=n, p=self._guide_weights())]
             return A[self.random_state.integers(0, len(A), size=n)]
         best = np.lexsort((self._F[:, 0], self._CV))[0]
         return np.repeat(self._X[best][None, :], n, axis=0)
+
+    def _infeasible_guides(self, n: int, least: np.ndarray) -> np.ndarray:
+        """``n`` guides while nothing feasible is archived (the archive is one point, ``least``).
+
+        Each is ``least`` or, with probability :data:`INFEASIBLE_SHARE`, a source drawn
+        uniformly among the colony's least infeasible fifth, so the pull does not gather every
+        source onto one point.
+        """
+        rng = self.random_state
+        k = max(2, len(self._CV) // 5)
+        best = np.argsort(self._CV, kind="stable")[:k]
+        G = self._X[best[rng.integers(0, k, size=n)]]
+        keep = rng.random(n) < 1 - INFEASIBLE_SHARE  # the archived point
+        G[keep] = least
+        return G
 
     def _neighbours(self, parents: np.ndarray) -> np.ndarray:
         rng, n_var = self.random_state, self.problem.n_var

@@ -405,3 +405,35 @@ def test_diversity_options_run_reproducibly(kw):
 def test_crowding_tie_break_on_a_constrained_problem():
     res = run(get_problem("bnh"), n_eval=1500, seed=2, on_tie="crowding")
     assert np.all(res.CV <= 0) and len(res.F) > 20
+
+
+class FarFromFeasible(Problem):
+    """Feasible only where ``sum(x) <= 0.01``: the colony starts with nothing feasible."""
+
+    def __init__(self):
+        super().__init__(n_var=6, n_obj=2, n_ieq_constr=1, xl=0.0, xu=1.0)
+
+    def _evaluate(self, x, out, *args, **kwargs):
+        out["F"] = np.column_stack([x[:, 0], 1 - x[:, 0]])
+        out["G"] = x.sum(axis=1, keepdims=True) - 0.01
+
+
+def test_while_nothing_feasible_is_archived_half_the_guides_come_from_the_best_fifth():
+    from pymoo_abc.algorithm import INFEASIBLE_SHARE
+
+    algo = AMOABC()
+    algo.setup(FarFromFeasible(), termination=("n_eval", 5000), seed=4)
+    pop = algo.ask()
+    algo.evaluator.eval(algo.problem, pop)
+    algo.tell(infills=pop)  # the initial sample: 25 sources, the least infeasible archived
+    assert not algo.pareto_archive.feasible and len(algo.pareto_archive) == 1
+    G = algo._guides(4000)
+    least = algo.pareto_archive.X[0]
+    fifth = algo._X[np.argsort(algo._CV, kind="stable")[:5]]
+    archived = (G == least).all(axis=1)
+    from_fifth = (G[:, None, :] == fifth[None]).all(axis=2).any(axis=1)
+    assert np.all(archived | from_fifth)
+    # the archived point is also the colony's least infeasible source: it is drawn from the
+    # fifth one time in five besides
+    expected = (1 - INFEASIBLE_SHARE) + INFEASIBLE_SHARE / 5
+    assert abs(archived.mean() - expected) < 4 * (expected * (1 - expected) / 4000) ** 0.5
