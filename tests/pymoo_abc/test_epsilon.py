@@ -67,7 +67,9 @@ def test_no_level_without_an_evaluation_budget():
 
 
 def test_the_level_shrinks_and_the_archive_stays_feasible():
-    problem = get_problem("mw1")
+    # MW2: its sources stay infeasible below the level for a while (301-524 source-cycles in
+    # seeds 1-4; on MW1 the guides from the least infeasible fifth leave none)
+    problem = get_problem("mw2")
     algo = AMOABC(epsilon_until=0.5)
     algo.setup(problem, termination=("n_eval", 4000), seed=2)
     levels, relaxed = [], 0
