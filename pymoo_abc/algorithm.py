@@ -277,7 +277,9 @@ class AMOABC(Algorithm):
     guide : {"crowding", "uniform"}
         How the guiding archive member is drawn (Pareto mode): by crowding distance, as in
         MOPSO-CD, or uniformly. Default ``"crowding"``: it spreads the front
-        (:ref:`measured <defaults-reseed-after>`).
+        (:ref:`measured <defaults-reseed-after>`). While nothing feasible is archived (the
+        archive is then one point), half of the guides (:data:`INFEASIBLE_SHARE`) are drawn from
+        the colony's least infeasible fifth instead.
     reseed_after : int or None
         Failures in a row after which a source moves onto an archive member drawn like a guide
         (Pareto mode, no evaluation; ``None``: never); scouts then fire only if
