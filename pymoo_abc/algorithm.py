@@ -203,7 +203,7 @@ def _check_rate_or_labels(
             return check_number(name, value, 0, 1)
         except ValueError:
             pass
-    named = " or ".join(", ".join(repr(label) for label in labels).rsplit(", ", 1))
+    named = " or ".join(map(repr, labels))
     raise ValueError(f"{name} must be a finite number >= 0 and <= 1 or {named}, got {value!r}")
 
 
@@ -650,7 +650,7 @@ class AMOABC(Algorithm):
                 return None
             if not self.pareto_archive.feasible:
                 return self._infeasible_guides(n, A[0])
-            if self.guide == "crowding" and self.pareto_archive.feasible:
+            if self.guide == "crowding":
                 return A[self.random_state.choice(len(A), size=n, p=self._guide_weights())]
             return A[self.random_state.integers(0, len(A), size=n)]
         best = np.lexsort((self._F[:, 0], self._CV))[0]

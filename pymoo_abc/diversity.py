@@ -8,12 +8,14 @@
   ``on_tie="crowding"`` greedy selection prefers the more isolated of two mutually non-dominated
   solutions.
 
-No function modifies its input; constant objectives and ties at the maxima are handled.
+No function modifies its input (some of pymoo's crowding measures normalise theirs in place,
+so pymoo's is called on a copy); constant objectives and ties at the maxima are handled.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from pymoo.operators.survival.rank_and_crowding.metrics import calc_crowding_distance
 
 
 def _ranges(F: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -25,12 +27,9 @@ def _ranges(F: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def crowding_distance(F: np.ndarray) -> np.ndarray:
     """NSGA-II crowding distance of each row of ``F``, summed over the objectives.
 
-    pymoo's ``calc_crowding_distance`` (the mean over the objectives) times ``n_obj``, bit for
-    bit: the same sort, the same differences and divisions, the same sum and the division by
-    ``n_obj`` before the multiplication, with fewer temporaries than pymoo's (no stacked
-    copies, no second sort to undo the first: the sums are scattered back instead). Each
-    objective's first and last row in stable sorted order is a boundary point (``inf``); a
-    constant objective adds nothing, not even at its extremes.
+    pymoo's ``calc_crowding_distance`` (the mean over the objectives) times ``n_obj``, called on
+    a copy of ``F``. Each objective's first and last row in stable sorted order is a boundary
+    point (``inf``); a constant objective adds nothing, not even at its extremes.
 
     Parameters
     ----------
@@ -48,27 +47,11 @@ def crowding_distance(F: np.ndarray) -> np.ndarray:
     >>> crowding_distance([[0.0, 4.0], [1.0, 2.0], [3.0, 1.0], [4.0, 0.0]])
     array([ inf, 1.5 , 1.25,  inf])
     """
-    F = np.atleast_2d(np.asarray(F, dtype=float))
+    F = np.atleast_2d(np.array(F, dtype=float))
     n, n_obj = F.shape
     if n <= 2:
         return np.full(n, np.inf)
-    order = np.argsort(F, axis=0, kind="mergesort")
-    cols = np.arange(n_obj)
-    Fs = F[order, cols]
-    norm = Fs.max(axis=0) - Fs.min(axis=0)
-    norm[norm == 0] = np.nan
-    # per objective, in sorted order: the gap to the previous and to the next row, normalised
-    # (pymoo's dist_to_last and dist_to_next), the ends against -inf and +inf
-    gaps = np.empty((n + 1, n_obj))
-    with np.errstate(invalid="ignore"):
-        gaps[0] = Fs[0] - -np.inf
-        np.subtract(Fs[1:], Fs[:-1], out=gaps[1:-1])
-        gaps[-1] = np.inf - Fs[-1]
-        gaps /= norm
-    gaps[np.isnan(gaps)] = 0.0
-    cd = np.empty((n, n_obj))
-    cd[order, cols] = gaps[:-1] + gaps[1:]
-    return np.sum(cd, axis=1) / n_obj * n_obj
+    return calc_crowding_distance(F) * n_obj
 
 
 def guide_probabilities(F: np.ndarray) -> np.ndarray:

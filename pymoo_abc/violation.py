@@ -71,8 +71,6 @@ def mark_invalid(F: Any, CV: Any) -> tuple[np.ndarray, np.ndarray]:
     if np.isfinite(F).all() and np.isfinite(CV).all():  # the usual case, in two passes
         return F, CV
     bad = ~np.isfinite(F).all(axis=1) | ~np.isfinite(CV)
-    if not bad.any():
-        return F, CV
     F, CV = F.copy(), CV.copy()
     F[bad] = np.nan
     CV[bad] = np.inf

@@ -1,7 +1,6 @@
 """Crowding distance, crowding-weighted guide probabilities and archive isolation."""
 
 import numpy as np
-import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
@@ -44,26 +43,6 @@ def test_crowding_distance_is_pymoos_times_n_obj_with_ties_and_duplicates(F):
     assert np.array_equal(F, before)
     assert np.allclose(cd, calc_crowding_distance(F.copy()) * F.shape[1], rtol=1e-12)
     assert np.allclose(cd, _reference_crowding(F), rtol=1e-12)
-
-
-@pytest.mark.parametrize("seed", range(40))
-def test_crowding_distance_is_pymoos_bit_for_bit(seed):
-    # the same floats as pymoo's (mean over the objectives, times n_obj): real values, grid
-    # ties, constant columns and infinite entries (pymoo's NaN gaps become 0 in both)
-    rng = np.random.default_rng(seed)
-    n, m = int(rng.integers(3, 80)), int(rng.integers(1, 5))
-    F = rng.random((n, m)) * 10 ** rng.uniform(-3, 3, size=m)
-    if seed % 2:
-        F = np.round(F * 3 / F.max(axis=0))
-    if seed % 5 == 0:
-        F[:, 0] = 1.0
-    if seed % 7 == 0:
-        F[rng.random(n) < 0.2] = np.inf
-    if seed % 11 == 0:
-        F[rng.random(n) < 0.2, -1] = -np.inf
-    with np.errstate(invalid="ignore"):
-        want = calc_crowding_distance(F.copy()) * m
-    assert np.array_equal(crowding_distance(F), want, equal_nan=True)
 
 
 def test_crowding_distance_of_duplicates_and_ties():
