@@ -10,7 +10,14 @@ candidates evaluated through pymoo's evaluator (so ``ask``/``tell`` hands out on
    dimensions;
 2. **onlooker**: ``n_sources`` onlookers pick sources by the roulette of Eq. 7 over the fitness of
    :mod:`pymoo_abc.fitness`, move and select the same way;
-3. **scout**: up to ``n_scouts`` sources whose trial counter exceeds ``limit`` are abandoned and
+3. **boundary** (constrained problems, ``boundary_search > 0``): where a move of this cycle
+   went from a feasible source to an infeasible candidate not dominated by it, the point where
+   the segment crosses the constraints' boundary (false position on the inequality
+   constraints, :mod:`pymoo_abc.boundary`) is a candidate for that source, judged by the same
+   greedy selection. At most ``boundary_search * n_sources`` of them a cycle, fewer while they
+   enter the archive less often than the moves' candidates do (:mod:`pymoo_abc.credit`). The
+   phase is skipped when no move crossed; it is not one of the paper's.
+4. **scout**: up to ``n_scouts`` sources whose trial counter exceeds ``limit`` are abandoned and
    replaced by uniform random points (Eq. 8). The phase is skipped when nothing is abandoned.
 
 The colony starts from the ``n_sources`` best (NSGA-II's ranking) of an initial sample of
@@ -20,7 +27,9 @@ After the archive update of a cycle (Pareto mode, ``reseed_after`` not ``None``)
 that has failed ``reseed_after`` times in a row is moved onto an archive member drawn with
 probability increasing with its crowding distance (no evaluation: the member's ``X``/``F`` are
 copied), which keeps the colony spread over the whole front instead of collapsing onto a
-small region of it.
+small region of it. While the archive holds fewer members than the colony has sources, a
+member takes one stale source at most and none that a source already holds
+(:func:`~pymoo_abc.diversity.unheld_picks`); the others wait.
 
 A source that has failed ``mutate_after`` times in a row is stuck: its moves, whose steps are
 differences between sources, shrink with the colony's spread (on a local front, a plateau of the
@@ -83,9 +92,10 @@ from pymoo.operators.sampling.rnd import FloatRandomSampling
 from pymoo.util.display.output import Output
 
 from pymoo_abc.archive import CROWDING_LABELS, ParetoArchive, empty_front
+from pymoo_abc.boundary import crossing_points, crossing_rows
 from pymoo_abc.budget import max_evaluations
 from pymoo_abc.credit import OperatorCredit, credit_of
-from pymoo_abc.diversity import guide_probabilities, isolation
+from pymoo_abc.diversity import guide_probabilities, isolation, unheld_picks
 from pymoo_abc.epsilon import initial_level, level, relax
 from pymoo_abc.fitness import pareto_fitness, roulette, weighted_fitness
 from pymoo_abc.mutation import (
@@ -115,7 +125,7 @@ from pymoo_abc.violation import NonFiniteWarning, evaluated_arrays, n_invalid
 
 _ALGORITHM_KWARGS = frozenset(inspect.signature(Algorithm.__init__).parameters) - {"self", "kwargs"}
 
-EMPLOYED, ONLOOKER, SCOUT = "employed", "onlooker", "scout"
+EMPLOYED, ONLOOKER, BOUNDARY, SCOUT = "employed", "onlooker", "boundary", "scout"
 GUIDES = ("uniform", "crowding")
 
 #: while nothing feasible is archived, the share of the guides drawn from the colony's least
@@ -381,6 +391,7 @@ class AMOABC(Algorithm):
         vanish_rate: float | str = "auto",
         waggle: bool = False,
         epsilon_until: float = 0.0,
+        boundary_search: float = 1.0,
         output: Output = AMOABC_OUTPUT,
         **kwargs: Any,
     ) -> None:
@@ -423,6 +434,7 @@ class AMOABC(Algorithm):
         self.vanish_rate_: float | str = self.vanish_rate
         self.waggle = check_bool("waggle", waggle)
         self.epsilon_until = check_number("epsilon_until", epsilon_until, 0, 1)
+        self.boundary_search = check_number("boundary_search", boundary_search, 0, 1)
         self.sampling = _check_sampling(sampling)
         self.initialization = Initialization(sampling)
 
@@ -465,6 +477,10 @@ class AMOABC(Algorithm):
         self.vanish_rate_ = auto_vanish_rate(problem.n_var) if rate == "auto" else rate
         self.vanish_credit = OperatorCredit() if self.vanish_rate_ == "adaptive" else None
         self._vanish = None
+        self._crossings = []
+        constrained = problem.n_ieq_constr + problem.n_eq_constr > 0
+        on = self.boundary_search > 0 and constrained
+        self.boundary_credit = OperatorCredit() if on else None
         self._max_evals = max_evaluations(self.termination)
         self.phi.setup(self)
 
@@ -507,12 +523,16 @@ class AMOABC(Algorithm):
             parents = np.arange(self.n_sources)
         elif self.phase == ONLOOKER:
             parents = roulette(self._source_fitness(), self.n_sources, self.random_state)
+        elif self.phase == BOUNDARY:
+            parents, X = self._boundary_candidates()
         else:
             parents = self._abandoned()
         parents = parents[: int(max(min(self._remaining(), len(parents)), 0))]
         self._parents = parents
         self._vanish = None
-        if self.phase == SCOUT:
+        if self.phase == BOUNDARY:
+            X = X[: len(parents)]
+        elif self.phase == SCOUT:
             u = self.random_state.random((len(parents), self.problem.n_var))
             X = self.xl + u * (self.xu - self.xl)
         else:
@@ -540,6 +560,8 @@ class AMOABC(Algorithm):
             else:
                 if self._vanish is not None:
                     self._credit(F_all, CV)
+                if self.boundary_credit is not None:
+                    self._boundary_pairs(infills, X, F, F_all, CV)
                 self._greedy(self._parents, infills, X, F, CV)
 
         if self._remaining() <= 0:
@@ -549,7 +571,10 @@ class AMOABC(Algorithm):
         if self.phase == EMPLOYED:
             self.phase = ONLOOKER
             return False
-        if self.phase == ONLOOKER and len(self._abandoned()) > 0:
+        if self.phase == ONLOOKER and self._crossings:
+            self.phase = BOUNDARY
+            return False
+        if self.phase in (ONLOOKER, BOUNDARY) and len(self._abandoned()) > 0:
             self.phase = SCOUT
             return False
         return self._end_cycle()
@@ -564,18 +589,27 @@ class AMOABC(Algorithm):
         self._guide_p = None
         if self.vanish_credit is not None:
             self.vanish_credit.decay()
+        if self.boundary_credit is not None:
+            self.boundary_credit.decay()
         if self.reseed_after is not None and self.weights is None:
             self._reseed()
         self.phase = EMPLOYED
         return True
 
     def _reseed(self) -> None:
-        """Move stagnating sources onto archive members drawn by crowding (no evaluation)."""
+        """Move stagnating sources onto archive members drawn by crowding (no evaluation).
+
+        While the archive holds fewer members than the colony has sources, a member no source
+        holds takes one stale source at most (:func:`~pymoo_abc.diversity.unheld_picks`).
+        """
         arch = self.pareto_archive
         stale = np.flatnonzero(self.trials >= self.reseed_after)
         if len(stale) == 0 or not arch.feasible:
             return
         pick = self.random_state.choice(len(arch), size=len(stale), p=self._guide_weights())
+        if len(arch) < self.n_sources:  # one source per member, none onto a held one
+            keep = unheld_picks(pick, arch.X, self._X)
+            stale, pick = stale[keep], pick[keep]
         self.pop[stale] = arch.pop[pick]
         self._X[stale], self._F[stale], self._CV[stale] = arch.X[pick], arch.F[pick], arch.CV[pick]
         self.trials[stale] = 0
@@ -797,6 +831,40 @@ class AMOABC(Algorithm):
             cv_parent = self._CV[self._parents[rows]]
             credit = credit_of(self.pareto_archive, F[rows], CV[rows], cv_parent)
             self.vanish_credit.update(arm, credit)
+
+    def _boundary_pairs(self, off: Population, X, F, F_all, CV) -> None:
+        """Credit the last batch (arm: boundary or not); keep its boundary crossings' points."""
+        parents = self._parents
+        arm = np.full(len(F), self.phase == BOUNDARY)
+        credit = credit_of(self.pareto_archive, F_all, CV, self._CV[parents])
+        self.boundary_credit.update(arm, credit)
+        if self.phase == BOUNDARY:
+            return
+        rows = crossing_rows(self._CV[parents], self._F[parents], F, CV)
+        if len(rows) == 0:
+            return
+        G_parent = G = None
+        if self.problem.n_ieq_constr:
+            G_parent, G = self.pop[parents[rows]].get("G"), off[rows].get("G")
+        M = crossing_points(self._X[parents[rows]], X[rows], G_parent, G)
+        self._crossings.append((parents[rows], M))
+
+    def _boundary_candidates(self) -> tuple[np.ndarray, np.ndarray]:
+        """The cycle's boundary candidates: at most ``boundary_search * n_sources`` crossings.
+
+        The cap shrinks by the boundary candidates' mean credit over the regular ones' (at
+        most 1); a random subset is kept when there are more.
+        """
+        parents = np.concatenate([c[0] for c in self._crossings])
+        M = np.vstack([c[1] for c in self._crossings])
+        self._crossings = []
+        p = self.boundary_credit.p
+        cap = self.boundary_search * self.n_sources * min(1.0, p / (1.0 - p))
+        k = max(1, round(cap))
+        if len(parents) > k:
+            pick = self.random_state.choice(len(parents), size=k, replace=False)
+            parents, M = parents[pick], M[pick]
+        return parents, M
 
     def _greedy(self, parents: np.ndarray, off: Population, X, F, CV) -> None:
         prefer = None

@@ -93,3 +93,35 @@ def isolation(Q: np.ndarray, F: np.ndarray) -> np.ndarray:
         d2 += (Qn[:, k, None] - Fn[None, :, k]) ** 2
     d2[d2 == 0] = np.inf
     return np.sqrt(d2.min(axis=1))
+
+
+def unheld_picks(pick: np.ndarray, A: np.ndarray, X: np.ndarray) -> np.ndarray:
+    """Which draws ``pick`` (rows of ``A``) neither repeat an earlier draw nor a row of ``X``.
+
+    The re-seeding of stale sources uses it while the archive holds fewer members than the
+    colony has sources: drawn with replacement, the stale sources would otherwise pile onto
+    the few members, and with one member the whole colony sat on one point (MW1 and MW3 with
+    the boundary search, one seed in 21 each).
+
+    Parameters
+    ----------
+    pick : ndarray of int, shape (k,)
+        Indices into ``A``.
+    A, X : ndarray, shapes (m, n_var), (n, n_var)
+        The archive's and the colony's positions.
+
+    Returns
+    -------
+    ndarray of bool, shape (k,)
+
+    Examples
+    --------
+    >>> A = np.array([[0.0], [1.0], [2.0]])
+    >>> unheld_picks(np.array([0, 1, 1, 2]), A, np.array([[2.0]])).tolist()
+    [True, True, False, False]
+    """
+    pick = np.asarray(pick)
+    first = np.zeros(len(pick), dtype=bool)
+    first[np.unique(pick, return_index=True)[1]] = True
+    held = (A[pick][:, None, :] == X[None, :, :]).all(axis=2).any(axis=1)
+    return first & ~held

@@ -58,6 +58,9 @@ VARIANTS = {
     "reseed20": {"reseed_after": 20},
     # the archive's pruning
     "crowding": {"archive_pruning": "crowding"},
+    # the boundary search of constrained problems
+    "noboundary": {"boundary_search": 0.0},
+    "boundary04": {"boundary_search": 0.4},
     # the epsilon-constraint schedule
     "noeps": {"epsilon_until": 0.0},
     "eps03": {"epsilon_until": 0.3},

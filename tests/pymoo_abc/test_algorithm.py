@@ -369,20 +369,26 @@ def test_reseeded_sources_sit_on_archive_members():
     class Recording(AMOABC):
         def _reseed(self):
             stale = np.flatnonzero(self.trials >= self.reseed_after)
+            X_before, n_arch = self._X.copy(), len(self.pareto_archive)
             super()._reseed()
-            moved.append((stale, self._X[stale].copy(), self.pareto_archive.X.copy()))
+            went = stale[self.trials[stale] == 0]
+            moved.append((stale, went, X_before, self._X[went].copy(), n_arch,
+                          self.pareto_archive.X.copy()))
 
-    spy = _Spy()
     algo = Recording(n_sources=10, reseed_after=1, guide="crowding")
-    minimize(get_problem("zdt1"), algo, ("n_gen", 15), seed=3, callback=spy)
-    # with reseed_after=1 every source that just failed was moved onto an archive member
-    for F_src, F_arch, trials in spy.rows[1:]:
-        assert np.all(trials == 0)
-        on_archive = (np.abs(F_src[:, None, :] - F_arch[None]).max(axis=2) == 0).any(axis=1)
-        assert on_archive.mean() >= 0.5  # measured 0.5-1.0 per cycle (seeds 1-4)
-    assert sum(len(stale) for stale, _, _ in moved) > 20
-    for _, X_src, X_arch in moved:  # each moved source is exactly an archive member
-        assert all((X_arch == x).all(axis=1).any() for x in X_src)
+    minimize(get_problem("zdt1"), algo, ("n_gen", 40), seed=3)
+    full = small = 0
+    for stale, went, X_before, X_went, n_arch, X_arch in moved:
+        # each moved source is exactly an archive member
+        assert all((X_arch == x).all(axis=1).any() for x in X_went)
+        if n_arch >= 10:  # with reseed_after=1 every source that just failed was moved
+            assert len(went) == len(stale)
+            full += len(went)
+        else:  # fewer members than sources: one source per member, none onto a held one
+            assert len(np.unique(X_went, axis=0)) == len(X_went)
+            assert not any((X_before == x).all(axis=1).any() for x in X_went)
+            small += len(went)
+    assert full > 20 and small > 0
 
 
 def test_reseeding_spreads_the_colony_on_zdt1():

@@ -6,7 +6,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from pymoo.operators.survival.rank_and_crowding.metrics import calc_crowding_distance
 
-from pymoo_abc.diversity import crowding_distance, guide_probabilities, isolation
+from pymoo_abc.diversity import crowding_distance, guide_probabilities, isolation, unheld_picks
 
 
 def test_crowding_distance_known_values():
@@ -104,3 +104,18 @@ def test_inputs_are_not_modified(F):
     assert cd.shape == p.shape == d.shape == (len(F),)
     assert not np.any(np.isnan(cd)) and np.isclose(p.sum(), 1.0) and np.all(p >= 0)
     assert np.all(d > 0)
+
+
+def test_unheld_picks_take_each_member_once_and_none_a_source_holds():
+    rng = np.random.default_rng(7)
+    A = rng.random((6, 3))
+    X = np.vstack([A[[1, 4]], rng.random((3, 3))])  # the colony holds members 1 and 4
+    pick = rng.integers(0, 6, size=40)
+    keep = unheld_picks(pick, A, X)
+    kept = pick[keep]
+    assert len(np.unique(kept)) == len(kept)  # no member twice
+    assert not np.isin(kept, [1, 4]).any()
+    assert set(kept) == set(pick) - {1, 4}  # every other drawn member once, at its first draw
+    first = [int(np.flatnonzero(pick == m)[0]) for m in kept]
+    assert np.flatnonzero(keep).tolist() == sorted(first)
+    assert unheld_picks(np.zeros(0, dtype=int), A, X).size == 0

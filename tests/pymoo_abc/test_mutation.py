@@ -80,7 +80,8 @@ def test_only_the_candidates_of_stuck_sources_are_mutated(name, after, recording
     spy = recording_mutation()
     mutated = 0
     for phase, trials, X in asks(get_problem(name), spy, mutate_after=after):
-        stuck = trials >= after if phase != "scout" else np.zeros(len(trials), dtype=bool)
+        moved = phase not in ("scout", "boundary")  # scouts and boundary candidates: no move
+        stuck = trials >= after if moved else np.zeros(len(trials), dtype=bool)
         if not stuck.any():
             continue
         given = spy.calls.pop(0)

@@ -123,7 +123,9 @@ def test_memory_set_on_success_cleared_on_failure(name, kw):
 @pytest.mark.parametrize("name, kw", [("zdt1", {}), ("tnk", {"weights": [0.5, 0.5]})])
 def test_remembered_step_repeats_its_sign_pattern(name, kw):
     repeated = 0
-    for _phase, parents, V, X_src, memory, _algo in phases(get_problem(name), **kw):
+    for phase, parents, V, X_src, memory, _algo in phases(get_problem(name), **kw):
+        if phase == "boundary":  # boundary candidates are not moves (pymoo_abc.boundary)
+            continue
         X, sign = X_src[parents], memory[parents]
         rows = sign.any(axis=1)
         step = np.sign(V - X)[rows]
@@ -143,12 +145,12 @@ def test_scouts_and_reseeding_forget():
             scouted += len(parents)
     assert scouted > 5
     algo = AMOABC(waggle=True, reseed_after=3)
-    algo.setup(problem, termination=("n_eval", 400), seed=1)
-    for _ in range(3):
+    algo.setup(problem, termination=("n_eval", 4000), seed=1)
+    while algo.pareto_archive is None or len(algo.pareto_archive) < algo.n_sources:
         pop = algo.ask()
         algo.evaluator.eval(problem, pop)
         algo.tell(infills=pop)
-    algo.waggle_sign[:] = 1.0
+    algo.waggle_sign[:] = 1.0  # the archive now has a member per source: all stale ones move
     algo.trials[:] = 0
     algo.trials[[2, 5]] = 3
     algo._reseed()

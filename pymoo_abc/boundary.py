@@ -1,0 +1,107 @@
+"""The boundary search: candidates where a move crossed the feasible region's boundary.
+
+On many constrained problems the Pareto front lies on the boundary of the feasible region
+(TNK's whole front, OSY's, most of C2-DTLZ2's): the objectives improve toward it and the
+constraints stop them there. A bee whose feasible source ``p`` moved to an infeasible candidate
+``c`` has then stepped across that boundary, and the greedy selection throws the candidate
+away. The boundary search keeps the pair and, once per cycle, evaluates where the segment
+``p -> c`` crosses the boundary: each inequality constraint ``g_j`` (feasible when
+``g_j <= 0``) that goes from feasible at ``p`` to violated at ``c`` is taken as linear along
+the segment, and the candidate is the first such crossing,
+
+.. math:: m = p + t (c - p), \\qquad t = \\min_j \\frac{-g_j(p)}{g_j(c) - g_j(p)},
+
+the false-position (regula falsi) step; with equality constraints only, the midpoint
+``t = 1/2``. A candidate that lands infeasible again makes a new, shorter pair with the same
+source in a later cycle, so the source closes in on the boundary. Only pairs whose candidate is
+not dominated by its source are kept (:func:`crossing_rows`): a move that made the objectives
+worse points away from the front.
+
+How many such candidates a cycle evaluates follows what they bring
+(:class:`~pymoo_abc.credit.OperatorCredit`): every candidate of a cycle is credited with 1 if
+it would enter the archive, and the boundary candidates get ``min(1, b / r)`` of
+their cap, ``b`` and ``r`` the mean credits of the boundary and the regular candidates. On BNH,
+whose front is mostly inside the feasible region, they enter about a tenth as often as the
+moves and cost little; on TNK ten times as often. See :class:`~pymoo_abc.AMOABC`
+(``boundary_search``) and :ref:`defaults-boundary` for the measurements.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: the crossing's ``t`` is kept within ``[T_CLIP, 1 - T_CLIP]``, away from both ends
+T_CLIP = 0.02
+
+
+def crossing_rows(
+    CV_parent: np.ndarray, F_parent: np.ndarray, F: np.ndarray, CV: np.ndarray
+) -> np.ndarray:
+    """Rows whose candidate ``(F, CV)`` left a feasible parent without being dominated by it.
+
+    Parameters
+    ----------
+    CV_parent, CV : ndarray, shape (n,)
+        Constraint violations of the parents and of the candidates (0 where feasible; NaN or
+        ``inf`` where invalid, never kept).
+    F_parent, F : ndarray, shape (n, n_obj)
+        Their objectives.
+
+    Returns
+    -------
+    ndarray of int
+        The indices ``i`` with a feasible parent, a finite positive ``CV[i]``, and ``F[i]`` not
+        weakly dominated by ``F_parent[i]``.
+
+    Examples
+    --------
+    >>> crossing_rows(np.zeros(3), np.ones((3, 2)), np.array([[0., 2], [2, 2], [0, 0]]),
+    ...               np.array([1.0, 1.0, 0.0])).tolist()
+    [0]
+    """
+    CV = np.asarray(CV, dtype=float)
+    with np.errstate(invalid="ignore"):
+        crossed = (np.asarray(CV_parent) == 0) & np.isfinite(CV) & (CV > 0)
+        dominated = np.all(np.asarray(F_parent) <= F, axis=1)
+    return np.flatnonzero(crossed & ~dominated)
+
+
+def crossing_points(
+    X_parent: np.ndarray,
+    X: np.ndarray,
+    G_parent: np.ndarray | None = None,
+    G: np.ndarray | None = None,
+) -> np.ndarray:
+    """Where each segment ``X_parent -> X`` crosses the boundary, by false position.
+
+    Parameters
+    ----------
+    X_parent, X : ndarray, shape (n, n_var)
+        Feasible parents and their infeasible candidates.
+    G_parent, G : ndarray, shape (n, n_ieq), optional
+        Their inequality constraint values (feasible where ``<= 0``). Without them, or on a row
+        where no constraint goes from ``<= 0`` to ``> 0``, the midpoint.
+
+    Returns
+    -------
+    ndarray, shape (n, n_var)
+        ``X_parent + t (X - X_parent)``, ``t`` the first crossing of the constraints taken as
+        linear along the segment, within ``[T_CLIP, 1 - T_CLIP]``.
+
+    Examples
+    --------
+    >>> crossing_points(np.zeros((1, 2)), np.ones((1, 2)), np.array([[-1.0]]), np.array([[3.0]]))
+    array([[0.25, 0.25]])
+    >>> crossing_points(np.zeros((1, 2)), np.ones((1, 2))).tolist()
+    [[0.5, 0.5]]
+    """
+    X_parent, X = np.asarray(X_parent, dtype=float), np.asarray(X, dtype=float)
+    t = np.full(len(X), 0.5)
+    if G_parent is not None and G is not None and np.shape(G)[1:] != (0,):
+        Gp, Gc = np.asarray(G_parent, dtype=float), np.asarray(G, dtype=float)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            cross = (Gp <= 0) & (Gc > 0)
+            tj = np.where(cross, -Gp / (Gc - Gp), np.inf).min(axis=1)
+        found = np.isfinite(tj)
+        t[found] = np.clip(tj[found], T_CLIP, 1 - T_CLIP)
+    return X_parent + t[:, None] * (X - X_parent)

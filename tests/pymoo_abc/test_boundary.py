@@ -1,0 +1,165 @@
+"""The boundary search: crossing pairs, false-position points, and the phase in a run."""
+
+import numpy as np
+import pytest
+from pymoo.core.problem import Problem
+from pymoo.optimize import minimize
+from pymoo.problems import get_problem
+
+from pymoo_abc import AMOABC
+from pymoo_abc.algorithm import BOUNDARY
+from pymoo_abc.boundary import T_CLIP, crossing_points, crossing_rows
+
+# ---------------------------------------------------------------- crossing_rows
+
+
+def test_crossing_rows_keeps_only_feasible_to_infeasible_moves_not_made_worse():
+    CV_parent = np.array([0.0, 0.0, 0.0, 0.0, 1.0, 0.0])
+    F_parent = np.ones((6, 2))
+    F = np.array([[0.5, 2.0], [2.0, 2.0], [0.5, 0.5], [1.0, 1.0], [0.5, 0.5], [0.5, 0.5]])
+    CV = np.array([1.0, 1.0, 0.0, 1.0, 2.0, np.inf])
+    # 0 crossed and is not dominated; 1 and 3 are (weakly) dominated by their parent; 2 stayed
+    # feasible; 4's parent was infeasible; 5 is an invalid evaluation
+    assert crossing_rows(CV_parent, F_parent, F, CV).tolist() == [0]
+
+
+def test_crossing_rows_of_an_empty_batch():
+    assert crossing_rows(np.zeros(0), np.zeros((0, 2)), np.zeros((0, 2)), np.zeros(0)).size == 0
+
+
+# ---------------------------------------------------------------- crossing_points
+
+
+def test_crossing_points_land_on_a_linear_constraint():
+    rng = np.random.default_rng(0)
+    n, n_var = 200, 5
+    a = rng.normal(size=n_var)
+    b = -np.median(rng.random((1000, n_var)) @ a)  # the plane cuts the unit cube in two
+    Xp, Xc = rng.random((n, n_var)), rng.random((n, n_var))
+    Gp, Gc = (Xp @ a + b)[:, None], (Xc @ a + b)[:, None]
+    crossed = (Gp[:, 0] <= 0) & (Gc[:, 0] > 0)
+    M = crossing_points(Xp, Xc, Gp, Gc)
+    t = -Gp[:, 0] / (Gc[:, 0] - Gp[:, 0])
+    inside = crossed & (t > T_CLIP) & (t < 1 - T_CLIP)
+    assert inside.sum() > 20
+    np.testing.assert_allclose(M[inside] @ a + b, 0.0, atol=1e-12)
+    # on the segment
+    np.testing.assert_allclose(M[inside], Xp[inside] + t[inside, None] * (Xc - Xp)[inside])
+
+
+def test_crossing_points_take_the_first_of_several_crossings():
+    Xp, Xc = np.zeros((1, 1)), np.ones((1, 1))
+    # constraint 0 crosses at t = 0.75, constraint 1 at t = 0.25, constraint 2 never
+    Gp = np.array([[-3.0, -1.0, -1.0]])
+    Gc = np.array([[1.0, 3.0, -0.5]])
+    assert crossing_points(Xp, Xc, Gp, Gc)[0, 0] == pytest.approx(0.25)
+
+
+def test_crossing_points_fall_back_to_the_midpoint_and_stay_off_the_ends():
+    Xp, Xc = np.zeros((3, 2)), np.full((3, 2), 2.0)
+    Gp = np.array([[0.5], [-1e-9], [-10.0]])  # row 0 was not feasible: nothing crossed
+    Gc = np.array([[1.0], [10.0], [1e-9]])
+    M = crossing_points(Xp, Xc, Gp, Gc)
+    np.testing.assert_allclose(M[:, 0], [1.0, 2 * T_CLIP, 2 * (1 - T_CLIP)])
+    np.testing.assert_allclose(crossing_points(Xp, Xc), 1.0)  # equality constraints only
+    G0 = np.zeros((3, 0))
+    np.testing.assert_allclose(crossing_points(Xp, Xc, G0, G0), 1.0)
+
+
+# ---------------------------------------------------------------- in a run
+
+
+class _Phases(AMOABC):
+    """Records every batch's phase and size (read them on ``res.algorithm``)."""
+
+    def __init__(self, **kw):
+        super().__init__(**kw)
+        self.batches = []
+
+    def _infill(self):
+        pop = super()._infill()
+        self.batches.append((self.phase, len(pop)))
+        return pop
+
+
+def test_boundary_phase_runs_between_onlookers_and_scouts_on_tnk():
+    algo = minimize(get_problem("tnk"), _Phases(n_sources=20), ("n_eval", 3000), seed=1).algorithm
+    phases = [p for p, _ in algo.batches]
+    sizes = [n for p, n in algo.batches if p == BOUNDARY]
+    assert len(sizes) > 20
+    assert max(sizes) <= 20  # boundary_search=1.0: at most n_sources per cycle
+    for i, p in enumerate(phases):
+        if p == BOUNDARY:
+            assert phases[i - 1] == "onlooker"
+
+
+def test_boundary_search_brings_tnks_archive_onto_the_boundary():
+    problem = get_problem("tnk")
+
+    def closeness(b):
+        res = minimize(problem, AMOABC(boundary_search=b), ("n_eval", 3000), seed=1)
+        G = problem.evaluate(res.X, return_values_of=["G"])
+        return np.median(np.abs(G).min(axis=1)), len(res.F)
+
+    (on, n_on), (off, n_off) = closeness(1.0), closeness(0.0)
+    # measured at seeds 1-3: median |g| 0.0011-0.0014 on, 0.0086-0.0112 off; 44-56 points
+    # archived against 26-31
+    assert on < off / 2
+    assert n_on > n_off
+
+
+def test_boundary_search_changes_nothing_on_an_unconstrained_problem():
+    def run(b):
+        res = minimize(get_problem("zdt1"), _Phases(boundary_search=b), ("n_eval", 2000), seed=4)
+        return res.F, res.algorithm.batches
+
+    (F_on, batches), (F_off, _) = run(1.0), run(0.0)
+    np.testing.assert_array_equal(F_on, F_off)
+    assert all(p != BOUNDARY for p, _ in batches)
+
+
+def test_the_boundary_cap_shrinks_when_boundary_candidates_pay_less():
+    algo = minimize(get_problem("bnh"), _Phases(), ("n_eval", 4000), seed=2).algorithm
+    sizes = [n for p, n in algo.batches if p == BOUNDARY]
+    # BNH's front is mostly inside the feasible region: the candidates enter the archive about
+    # a tenth as often as the moves (measured), so the cap falls far below n_sources=25
+    assert np.median(sizes) <= 8
+    assert algo.boundary_credit.p < 0.4
+
+
+class _EqualityOnly(Problem):
+    """min (x0, 1 - x0) subject to x1 = 0.5 (within pymoo's tolerance)."""
+
+    def __init__(self):
+        super().__init__(n_var=2, n_obj=2, n_eq_constr=1, xl=0.0, xu=1.0)
+
+    def _evaluate(self, X, out, *args, **kwargs):
+        out["F"] = np.column_stack([X[:, 0], 1 - X[:, 0] + (X[:, 1] - 0.5) ** 2])
+        out["H"] = X[:, 1:2] - 0.5
+
+
+def test_boundary_search_with_equality_constraints_only_runs_reproducibly():
+    def run():
+        return minimize(_EqualityOnly(), AMOABC(), ("n_eval", 1500), seed=3).F
+
+    F = run()
+    np.testing.assert_array_equal(F, run())
+    assert len(F) > 0
+
+
+def test_boundary_search_ask_tell_equals_minimize():
+    problem = get_problem("tnk")
+    res = minimize(problem, AMOABC(), ("n_eval", 1200), seed=5)
+    algo = AMOABC()
+    algo.setup(problem, termination=("n_eval", 1200), seed=5)
+    while algo.has_next():
+        pop = algo.ask()
+        algo.evaluator.eval(problem, pop)
+        algo.tell(infills=pop)
+    np.testing.assert_array_equal(algo.result().F, res.F)
+
+
+@pytest.mark.parametrize("value", [-0.1, 1.5, np.nan, "on"])
+def test_boundary_search_rejects_bad_values(value):
+    with pytest.raises((ValueError, TypeError), match="boundary_search"):
+        AMOABC(boundary_search=value)
