@@ -1,7 +1,8 @@
 """AMOABC: the (adaptive) multi-objective artificial bee colony as a pymoo ``Algorithm``.
 
-One *cycle* (one pymoo iteration, ``n_gen``) is the paper's three phases, each one batch of
-candidates evaluated through pymoo's evaluator (so ``ask``/``tell`` hands out one phase at a time):
+One *cycle* (one pymoo iteration, ``n_gen``) is the paper's three phases, and a boundary search
+on constrained problems, each one batch of candidates evaluated through pymoo's evaluator (so
+``ask``/``tell`` hands out one phase at a time):
 
 1. **employed**: every food source ``i`` makes one neighbour move (:mod:`pymoo_abc.search`) and
    greedy selection (:mod:`pymoo_abc.selection`) keeps the better of source and candidate; a
@@ -27,9 +28,9 @@ After the archive update of a cycle (Pareto mode, ``reseed_after`` not ``None``)
 that has failed ``reseed_after`` times in a row is moved onto an archive member drawn with
 probability increasing with its crowding distance (no evaluation: the member's ``X``/``F`` are
 copied), which keeps the colony spread over the whole front instead of collapsing onto a
-small region of it. While the archive holds fewer members than the colony has sources, a
-member takes one stale source at most and none that a source already holds
-(:func:`~pymoo_abc.diversity.unheld_picks`); the others wait.
+small region of it. With the boundary search on (phase 3), while the archive holds fewer members
+than the colony has sources, a member takes one stale source at most and none that a source
+already holds (:func:`~pymoo_abc.diversity.unheld_picks`); the others wait.
 
 A source that has failed ``mutate_after`` times in a row is stuck: its moves, whose steps are
 differences between sources, shrink with the colony's spread (on a local front, a plateau of the
@@ -357,6 +358,12 @@ class AMOABC(Algorithm):
         Needs an evaluation-limited termination (else off). Default 0 (off): at 0.5 it gained
         on MW2 and TNK and lost on OSY, and MW1 stayed feasible in 11 of 30 seeds either way
         (:ref:`measured <defaults-epsilon>`).
+    boundary_search : float
+        Constrained problems: at most ``boundary_search * n_sources`` boundary candidates a
+        cycle, where moves went from a feasible source across the constraints' boundary
+        (:mod:`pymoo_abc.boundary`); fewer while they enter the archive less often than the
+        moves' candidates. In ``[0, 1]``; 0 switches the phase off. Default 1.0
+        (:ref:`measured <defaults-boundary>`). Unconstrained problems are not affected.
     output : Output
         The ``verbose=True`` display (default :class:`~pymoo_abc.output.AMOABCOutput`).
     **kwargs
@@ -599,15 +606,17 @@ class AMOABC(Algorithm):
     def _reseed(self) -> None:
         """Move stagnating sources onto archive members drawn by crowding (no evaluation).
 
-        While the archive holds fewer members than the colony has sources, a member no source
-        holds takes one stale source at most (:func:`~pymoo_abc.diversity.unheld_picks`).
+        With the boundary search on, while the archive holds fewer members than the colony has
+        sources, a member no source holds takes one stale source at most
+        (:func:`~pymoo_abc.diversity.unheld_picks`): the boundary search gathers the colony on
+        the first feasible points fast, and re-seeded onto them it stayed there.
         """
         arch = self.pareto_archive
         stale = np.flatnonzero(self.trials >= self.reseed_after)
         if len(stale) == 0 or not arch.feasible:
             return
         pick = self.random_state.choice(len(arch), size=len(stale), p=self._guide_weights())
-        if len(arch) < self.n_sources:  # one source per member, none onto a held one
+        if self.boundary_credit is not None and len(arch) < self.n_sources:
             keep = unheld_picks(pick, arch.X, self._X)
             stale, pick = stale[keep], pick[keep]
         self.pop[stale] = arch.pop[pick]

@@ -12,6 +12,10 @@ constraint violation that it removed. ``p`` follows the arms' mean credit per ev
 allocating operator probabilities"; crediting an operator with its archive entries is Borg
 MOEA's rule, Hadka and Reed 2013), kept within ``[P_MIN, 1 - P_MIN]`` so that neither arm
 stops being measured; the sums decay by :data:`DECAY` per cycle so that ``p`` follows the run.
+
+The boundary search (:mod:`pymoo_abc.boundary`) uses the same measurement with the moves'
+candidates as arm 0 and the boundary candidates as arm 1, and sizes its phase by the ratio of
+their mean credits, ``p / (1 - p)``.
 """
 
 from __future__ import annotations

@@ -363,32 +363,53 @@ class _Spy(Callback):
                           algorithm.trials.copy()))
 
 
+class _ReseedRecording(AMOABC):
+    """Records each re-seeding: (stale, moved, X before, moved X, archive size, archive X)."""
+
+    def __init__(self, **kw):
+        super().__init__(**kw)
+        self.moved = []
+
+    def _reseed(self):
+        stale = np.flatnonzero(self.trials >= self.reseed_after)
+        X_before, n_arch = self._X.copy(), len(self.pareto_archive)
+        super()._reseed()
+        went = stale[self.trials[stale] == 0]
+        self.moved.append((stale, went, X_before, self._X[went].copy(), n_arch,
+                           self.pareto_archive.X.copy()))
+
+
 def test_reseeded_sources_sit_on_archive_members():
-    moved = []
-
-    class Recording(AMOABC):
-        def _reseed(self):
-            stale = np.flatnonzero(self.trials >= self.reseed_after)
-            X_before, n_arch = self._X.copy(), len(self.pareto_archive)
-            super()._reseed()
-            went = stale[self.trials[stale] == 0]
-            moved.append((stale, went, X_before, self._X[went].copy(), n_arch,
-                          self.pareto_archive.X.copy()))
-
-    algo = Recording(n_sources=10, reseed_after=1, guide="crowding")
-    minimize(get_problem("zdt1"), algo, ("n_gen", 40), seed=3)
-    full = small = 0
-    for stale, went, X_before, X_went, n_arch, X_arch in moved:
-        # each moved source is exactly an archive member
+    spy = _Spy()
+    algo = _ReseedRecording(n_sources=10, reseed_after=1, guide="crowding")
+    res = minimize(get_problem("zdt1"), algo, ("n_gen", 15), seed=3, callback=spy)
+    # with reseed_after=1 every source that just failed was moved onto an archive member
+    for F_src, F_arch, trials in spy.rows[1:]:
+        assert np.all(trials == 0)
+        on_archive = (np.abs(F_src[:, None, :] - F_arch[None]).max(axis=2) == 0).any(axis=1)
+        assert on_archive.mean() >= 0.5  # measured 0.5-1.0 per cycle (seeds 1-4)
+    moved = res.algorithm.moved
+    assert sum(len(went) for _, went, *_ in moved) > 20
+    for stale, went, _, X_went, _, X_arch in moved:  # each moved source is an archive member
+        assert len(went) == len(stale)
         assert all((X_arch == x).all(axis=1).any() for x in X_went)
-        if n_arch >= 10:  # with reseed_after=1 every source that just failed was moved
+
+
+@pytest.mark.parametrize("seed", [1, 3])
+def test_with_the_boundary_search_a_small_archive_takes_one_stale_source_per_free_member(seed):
+    algo = _ReseedRecording(n_sources=10, reseed_after=1)
+    res = minimize(get_problem("tnk"), algo, ("n_gen", 40), seed=seed)
+    full = small = 0
+    for stale, went, X_before, X_went, n_arch, X_arch in res.algorithm.moved:
+        assert all((X_arch == x).all(axis=1).any() for x in X_went)
+        if n_arch >= 10:  # every stale source moved
             assert len(went) == len(stale)
-            full += len(went)
-        else:  # fewer members than sources: one source per member, none onto a held one
+            full += 1
+        elif len(stale):  # one source per member, none onto a member a source held
             assert len(np.unique(X_went, axis=0)) == len(X_went)
             assert not any((X_before == x).all(axis=1).any() for x in X_went)
-            small += len(went)
-    assert full > 20 and small > 0
+            small += 1
+    assert full > 0 and small > 0
 
 
 def test_reseeding_spreads_the_colony_on_zdt1():
