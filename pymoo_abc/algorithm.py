@@ -12,12 +12,12 @@ on constrained problems, each one batch of candidates evaluated through pymoo's 
 2. **onlooker**: ``n_sources`` onlookers pick sources by the roulette of Eq. 7 over the fitness of
    :mod:`pymoo_abc.fitness`, move and select the same way;
 3. **boundary** (constrained problems, ``boundary_search > 0``): where a move of this cycle
-   went from a feasible source to an infeasible candidate not dominated by it, the point where
-   the segment crosses the constraints' boundary (false position on the inequality
-   constraints, :mod:`pymoo_abc.boundary`) is a candidate for that source, judged by the same
-   greedy selection. At most ``boundary_search * n_sources`` of them a cycle, fewer while they
-   enter the archive less often than the moves' candidates do (:mod:`pymoo_abc.credit`). The
-   phase is skipped when no move crossed; it is not one of the paper's.
+   went from a feasible source to an infeasible candidate not dominated by it nor by the
+   archive, the point where the segment crosses the constraints' boundary (false position on
+   the inequality constraints, :mod:`pymoo_abc.boundary`) is a candidate for that source,
+   judged by the same greedy selection. At most ``boundary_search * n_sources`` of them a
+   cycle, fewer while they enter the archive less often than the moves' candidates do
+   (:mod:`pymoo_abc.credit`). The phase is skipped when no move crossed; it is not the paper's.
 4. **scout**: up to ``n_scouts`` sources whose trial counter exceeds ``limit`` are abandoned and
    replaced by uniform random points (Eq. 8). The phase is skipped when nothing is abandoned.
 
@@ -850,6 +850,8 @@ class AMOABC(Algorithm):
         if self.phase == BOUNDARY:
             return
         rows = crossing_rows(self._CV[parents], self._F[parents], F, CV)
+        if len(rows) and self.pareto_archive.feasible:
+            rows = rows[self.pareto_archive.would_enter(F_all[rows], np.zeros(len(rows)))]
         if len(rows) == 0:
             return
         G_parent = G = None

@@ -14,16 +14,18 @@ the segment, and the candidate is the first such crossing,
 the false-position (regula falsi) step; with equality constraints only, the midpoint
 ``t = 1/2``. A candidate that lands infeasible again makes a new, shorter pair with the same
 source in a later cycle, so the source closes in on the boundary. Only pairs whose candidate is
-not dominated by its source are kept (:func:`crossing_rows`): a move that made the objectives
-worse points away from the front.
+not dominated by its source are kept (:func:`crossing_rows`), a move that made the objectives
+worse pointing away from the front, and (AMOABC) only those whose candidate no archive member
+weakly dominates: where the candidate, were it feasible, could not enter the archive, the
+front does not reach the boundary there. On BNH, whose front is mostly inside the feasible
+region, that test alone moved the median HV from 1.021894 to 1.021899 (11 seeds).
 
 How many such candidates a cycle evaluates follows what they bring
 (:class:`~pymoo_abc.credit.OperatorCredit`): every candidate of a cycle is credited with 1 if
-it would enter the archive, and the boundary candidates get ``min(1, b / r)`` of
-their cap, ``b`` and ``r`` the mean credits of the boundary and the regular candidates. On BNH,
-whose front is mostly inside the feasible region, they enter about a tenth as often as the
-moves and cost little; on TNK ten times as often. See :class:`~pymoo_abc.AMOABC`
-(``boundary_search``) and :ref:`defaults-boundary` for the measurements.
+it would enter the archive, and the boundary candidates get ``min(1, b / r)`` of their cap,
+``b`` and ``r`` the mean credits of the boundary and the regular candidates. See
+:class:`~pymoo_abc.AMOABC` (``boundary_search``) and :ref:`defaults-boundary` for the
+measurements.
 """
 
 from __future__ import annotations

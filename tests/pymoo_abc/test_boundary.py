@@ -118,13 +118,37 @@ def test_boundary_search_changes_nothing_on_an_unconstrained_problem():
     assert all(p != BOUNDARY for p, _ in batches)
 
 
-def test_the_boundary_cap_shrinks_when_boundary_candidates_pay_less():
-    algo = minimize(get_problem("bnh"), _Phases(), ("n_eval", 4000), seed=2).algorithm
-    sizes = [n for p, n in algo.batches if p == BOUNDARY]
-    # BNH's front is mostly inside the feasible region: the candidates enter the archive about
-    # a tenth as often as the moves (measured), so the cap falls far below n_sources=25
-    assert np.median(sizes) <= 8
-    assert algo.boundary_credit.p < 0.4
+def test_the_phase_is_large_where_the_front_is_on_the_boundary_and_small_where_not():
+    def spent(name):
+        algo = minimize(get_problem(name), _Phases(), ("n_eval", 3000), seed=2).algorithm
+        return sum(n for p, n in algo.batches if p == BOUNDARY)
+
+    # TNK's front is the boundary: measured 858-894 of 3000 evaluations at seeds 1-3. BNH's
+    # front is mostly inside: few moves cross to where the archive would take them (7-10
+    # candidates, seeds 1-3)
+    assert spent("tnk") > 500
+    assert spent("bnh") < 100
+
+
+def test_the_cap_shrinks_by_the_boundary_candidates_credit_over_the_moves():
+    problem = get_problem("tnk")
+    algo = AMOABC(boundary_search=0.8)
+    algo.setup(problem, termination=("n_eval", 1000), seed=1)
+    for _ in range(3):
+        pop = algo.ask()
+        algo.evaluator.eval(problem, pop)
+        algo.tell(infills=pop)
+    X = np.random.default_rng(0).random((40, 2))
+    for p, expected in [(0.5, 20), (0.1, 2), (0.9, 20), (0.01, 1)]:
+        algo.boundary_credit.p = p
+        algo._crossings = [(np.arange(40) % 25, X)]
+        parents, M = algo._boundary_candidates()
+        # at most boundary_search * n_sources = 20, times min(1, p / (1 - p)), at least 1
+        assert len(parents) == len(M) == expected
+        assert algo._crossings == []
+        # a subset of the kept points, each with its own source
+        rows = [int(np.flatnonzero((X == m).all(axis=1))[0]) for m in M]
+        assert len(set(rows)) == expected and np.array_equal(parents, np.array(rows) % 25)
 
 
 class _EqualityOnly(Problem):
