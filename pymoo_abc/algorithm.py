@@ -17,7 +17,9 @@ on constrained problems, each one batch of candidates evaluated through pymoo's 
    the inequality constraints, :mod:`pymoo_abc.boundary`) is a candidate for that source,
    judged by the same greedy selection. At most ``boundary_search * n_sources`` of them a
    cycle, fewer while they enter the archive less often than the moves' candidates do
-   (:mod:`pymoo_abc.credit`). The phase is skipped when no move crossed; it is not the paper's.
+   (:mod:`pymoo_abc.credit`). The phase is skipped when no move crossed where a constraint had
+   slack (``g < 0``) at the source; it is not the paper's. ``n_boundary`` counts its
+   evaluations.
 4. **scout**: up to ``n_scouts`` sources whose trial counter exceeds ``limit`` are abandoned and
    replaced by uniform random points (Eq. 8). The phase is skipped when nothing is abandoned.
 
@@ -28,9 +30,9 @@ After the archive update of a cycle (Pareto mode, ``reseed_after`` not ``None``)
 that has failed ``reseed_after`` times in a row is moved onto an archive member drawn with
 probability increasing with its crowding distance (no evaluation: the member's ``X``/``F`` are
 copied), which keeps the colony spread over the whole front instead of collapsing onto a
-small region of it. With the boundary search on (phase 3), while the archive holds fewer members
-than the colony has sources, a member takes one stale source at most and none that a source
-already holds (:func:`~pymoo_abc.diversity.unheld_picks`); the others wait.
+small region of it. Once the boundary search (phase 3) has run, while the archive holds fewer
+members than the colony has sources, a member takes one stale source at most and none that a
+source already holds (:func:`~pymoo_abc.diversity.unheld_picks`); the others wait.
 
 A source that has failed ``mutate_after`` times in a row is stuck: its moves, whose steps are
 differences between sources, shrink with the colony's spread (on a local front, a plateau of the
@@ -93,7 +95,7 @@ from pymoo.operators.sampling.rnd import FloatRandomSampling
 from pymoo.util.display.output import Output
 
 from pymoo_abc.archive import CROWDING_LABELS, ParetoArchive, empty_front
-from pymoo_abc.boundary import crossing_points, crossing_rows
+from pymoo_abc.boundary import crossing_points, crossing_rows, located_rows
 from pymoo_abc.budget import max_evaluations
 from pymoo_abc.credit import OperatorCredit, credit_of
 from pymoo_abc.diversity import guide_probabilities, isolation, unheld_picks
@@ -457,6 +459,7 @@ class AMOABC(Algorithm):
         self._max_evals = math.inf
         self._guide_p: np.ndarray | None = None  # crowding guide weights, once per cycle
         self.n_invalid = 0  # evaluations with a NaN or infinite objective or constraint
+        self.n_boundary = 0  # evaluations spent on boundary candidates
         self.eps0 = 0.0  # starting level of the epsilon-constraint schedule (0: off)
         # waggle: per source, the sign (-1, 0, +1) of each dimension of its last successful
         # step; a row of zeros is no memory (None unless ``waggle``)
@@ -485,9 +488,9 @@ class AMOABC(Algorithm):
         self.vanish_credit = OperatorCredit() if self.vanish_rate_ == "adaptive" else None
         self._vanish = None
         self._crossings = []
-        constrained = problem.n_ieq_constr + problem.n_eq_constr > 0
-        on = self.boundary_search > 0 and constrained
+        on = self.boundary_search > 0 and problem.n_ieq_constr > 0
         self.boundary_credit = OperatorCredit() if on else None
+        self.n_boundary = 0
         self._max_evals = max_evaluations(self.termination)
         self.phi.setup(self)
 
@@ -606,8 +609,8 @@ class AMOABC(Algorithm):
     def _reseed(self) -> None:
         """Move stagnating sources onto archive members drawn by crowding (no evaluation).
 
-        With the boundary search on, while the archive holds fewer members than the colony has
-        sources, a member no source holds takes one stale source at most
+        Once the boundary search has run, while the archive holds fewer members than the colony
+        has sources, a member no source holds takes one stale source at most
         (:func:`~pymoo_abc.diversity.unheld_picks`): the boundary search gathers the colony on
         the first feasible points fast, and re-seeded onto them it stayed there.
         """
@@ -616,7 +619,7 @@ class AMOABC(Algorithm):
         if len(stale) == 0 or not arch.feasible:
             return
         pick = self.random_state.choice(len(arch), size=len(stale), p=self._guide_weights())
-        if self.boundary_credit is not None and len(arch) < self.n_sources:
+        if self.n_boundary and len(arch) < self.n_sources:
             keep = unheld_picks(pick, arch.X, self._X)
             stale, pick = stale[keep], pick[keep]
         self.pop[stale] = arch.pop[pick]
@@ -848,15 +851,19 @@ class AMOABC(Algorithm):
         credit = credit_of(self.pareto_archive, F_all, CV, self._CV[parents])
         self.boundary_credit.update(arm, credit)
         if self.phase == BOUNDARY:
+            self.n_boundary += len(F)
             return
         rows = crossing_rows(self._CV[parents], self._F[parents], F, CV)
         if len(rows) and self.pareto_archive.feasible:
             rows = rows[self.pareto_archive.would_enter(F_all[rows], np.zeros(len(rows)))]
         if len(rows) == 0:
             return
-        G_parent = G = None
-        if self.problem.n_ieq_constr:
-            G_parent, G = self.pop[parents[rows]].get("G"), off[rows].get("G")
+        G_parent = np.asarray(self.pop[parents[rows]].get("G"), dtype=float)
+        G = np.asarray(off[rows].get("G"), dtype=float)
+        located = located_rows(G_parent, G)
+        rows, G_parent, G = rows[located], G_parent[located], G[located]
+        if len(rows) == 0:
+            return
         M = crossing_points(self._X[parents[rows]], X[rows], G_parent, G)
         self._crossings.append((parents[rows], M))
 

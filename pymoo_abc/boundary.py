@@ -11,14 +11,17 @@ the segment, and the candidate is the first such crossing,
 
 .. math:: m = p + t (c - p), \\qquad t = \\min_j \\frac{-g_j(p)}{g_j(c) - g_j(p)},
 
-the false-position (regula falsi) step; with equality constraints only, the midpoint
-``t = 1/2``. A candidate that lands infeasible again makes a new, shorter pair with the same
-source in a later cycle, so the source closes in on the boundary. Only pairs whose candidate is
-not dominated by its source are kept (:func:`crossing_rows`), a move that made the objectives
-worse pointing away from the front, and (AMOABC) only those whose candidate no archive member
-weakly dominates: where the candidate, were it feasible, could not enter the archive, the
-front does not reach the boundary there. On BNH, whose front is mostly inside the feasible
-region, that test alone moved the median HV from 1.021894 to 1.021899 (11 seeds).
+the false-position (regula falsi) step. It needs a constraint with slack at ``p``,
+``g_j(p) < 0`` (:func:`located_rows`). The path problems' constraints are overlap lengths, 0
+wherever a plan is feasible, so false position would put every candidate at ``p``; bisection
+there (the midpoint) lowered ``case1``'s median HV from 0.1691 to 0.1651 at 31 seeds (p 0.04).
+Such pairs, and equality constraints, are left alone. A candidate that lands infeasible again
+makes a new, shorter pair with the same source in a later cycle, so the source closes in on the
+boundary. Only pairs whose candidate is not dominated by its source are kept
+(:func:`crossing_rows`), a move that made the objectives worse pointing away from the front,
+and (AMOABC) only those whose candidate no archive member weakly dominates: where the
+candidate, were it feasible, could not enter the archive, the front does not reach the boundary
+there.
 
 How many such candidates a cycle evaluates follows what they bring
 (:class:`~pymoo_abc.credit.OperatorCredit`): every candidate of a cycle is credited with 1 if
@@ -68,6 +71,30 @@ def crossing_rows(
     return np.flatnonzero(crossed & ~dominated)
 
 
+def located_rows(G_parent: np.ndarray, G: np.ndarray) -> np.ndarray:
+    """Whether false position can place each crossing: a constraint goes from ``< 0`` to ``> 0``.
+
+    A constraint that is exactly 0 at the parent tells no slack (an overlap length, 0 wherever
+    the solution is feasible), so it cannot locate the crossing.
+
+    Parameters
+    ----------
+    G_parent, G : ndarray, shape (n, n_ieq)
+        Inequality constraint values of the feasible parents and of their candidates.
+
+    Returns
+    -------
+    ndarray of bool, shape (n,)
+
+    Examples
+    --------
+    >>> located_rows(np.array([[-1.0, 0.0], [0.0, 0.0]]), np.array([[0.5, 2.0], [1.0, 2.0]]))
+    array([ True, False])
+    """
+    with np.errstate(invalid="ignore"):
+        return ((np.asarray(G_parent) < 0) & (np.asarray(G) > 0)).any(axis=1)
+
+
 def crossing_points(
     X_parent: np.ndarray,
     X: np.ndarray,
@@ -82,7 +109,8 @@ def crossing_points(
         Feasible parents and their infeasible candidates.
     G_parent, G : ndarray, shape (n, n_ieq), optional
         Their inequality constraint values (feasible where ``<= 0``). Without them, or on a row
-        where no constraint goes from ``<= 0`` to ``> 0``, the midpoint.
+        where no constraint goes from ``< 0`` to ``> 0`` (see :func:`located_rows`), the
+        midpoint.
 
     Returns
     -------
@@ -102,7 +130,7 @@ def crossing_points(
     if G_parent is not None and G is not None and np.shape(G)[1:] != (0,):
         Gp, Gc = np.asarray(G_parent, dtype=float), np.asarray(G, dtype=float)
         with np.errstate(divide="ignore", invalid="ignore"):
-            cross = (Gp <= 0) & (Gc > 0)
+            cross = (Gp < 0) & (Gc > 0)
             tj = np.where(cross, -Gp / (Gc - Gp), np.inf).min(axis=1)
         found = np.isfinite(tj)
         t[found] = np.clip(tj[found], T_CLIP, 1 - T_CLIP)

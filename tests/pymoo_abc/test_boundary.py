@@ -8,7 +8,7 @@ from pymoo.problems import get_problem
 
 from pymoo_abc import AMOABC
 from pymoo_abc.algorithm import BOUNDARY
-from pymoo_abc.boundary import T_CLIP, crossing_points, crossing_rows
+from pymoo_abc.boundary import T_CLIP, crossing_points, crossing_rows, located_rows
 
 # ---------------------------------------------------------------- crossing_rows
 
@@ -53,6 +53,30 @@ def test_crossing_points_take_the_first_of_several_crossings():
     Gp = np.array([[-3.0, -1.0, -1.0]])
     Gc = np.array([[1.0, 3.0, -0.5]])
     assert crossing_points(Xp, Xc, Gp, Gc)[0, 0] == pytest.approx(0.25)
+
+
+def test_a_constraint_with_no_slack_at_the_parent_cannot_locate_the_crossing():
+    # an overlap length: 0 wherever feasible, so false position would return the parent
+    Gp = np.array([[0.0, -1.0], [0.0, -1.0], [-2.0, 0.0]])
+    Gc = np.array([[2.0, -0.5], [2.0, 3.0], [1.0, 0.0]])
+    assert located_rows(Gp, Gc).tolist() == [False, True, True]
+    # row 1: only the constraint with slack places the point (t = 0.25); row 0: the midpoint
+    Xp, Xc = np.zeros((3, 1)), np.ones((3, 1))
+    np.testing.assert_allclose(crossing_points(Xp, Xc, Gp, Gc)[:, 0], [0.5, 0.25, 2 / 3])
+
+
+def test_path_problems_have_no_located_crossing_so_their_runs_are_unchanged():
+    from pymoo_abc.cli.registry import get_problem_spec
+
+    problem = get_problem_spec("case1").build()
+
+    def run(b):
+        res = minimize(problem, _Phases(boundary_search=b), ("n_eval", 600), seed=2)
+        return res.F, res.algorithm
+
+    (F_on, algo), (F_off, _) = run(1.0), run(0.0)
+    np.testing.assert_array_equal(F_on, F_off)
+    assert algo.n_boundary == 0 and all(p != BOUNDARY for p, _ in algo.batches)
 
 
 def test_crossing_points_fall_back_to_the_midpoint_and_stay_off_the_ends():
@@ -102,8 +126,8 @@ def test_boundary_search_brings_tnks_archive_onto_the_boundary():
         return np.median(np.abs(G).min(axis=1)), len(res.F)
 
     (on, n_on), (off, n_off) = closeness(1.0), closeness(0.0)
-    # measured at seeds 1-3: median |g| 0.0011-0.0014 on, 0.0086-0.0112 off; 44-56 points
-    # archived against 26-31
+    # measured at seeds 1-3: median |g| 0.0010-0.0015 on, 0.0056-0.0129 off; 40-50 points
+    # archived against 19-28
     assert on < off / 2
     assert n_on > n_off
 
