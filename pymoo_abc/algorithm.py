@@ -17,9 +17,9 @@ on constrained problems, each one batch of candidates evaluated through pymoo's 
    the inequality constraints, :mod:`pymoo_abc.boundary`) is a candidate for that source,
    judged by the same greedy selection. At most ``boundary_search * n_sources`` of them a
    cycle, fewer while they enter the archive less often than the moves' candidates do
-   (:mod:`pymoo_abc.credit`). The phase is skipped when no move crossed where a constraint had
-   slack (``g < 0``) at the source; it is not the paper's. ``n_boundary`` counts its
-   evaluations.
+   (:mod:`pymoo_abc.credit`). The phase is skipped when no move crossed a constraint that can
+   locate it (one that has been negative somewhere); it is not the paper's. ``n_boundary``
+   counts its evaluations.
 4. **scout**: up to ``n_scouts`` sources whose trial counter exceeds ``limit`` are abandoned and
    replaced by uniform random points (Eq. 8). The phase is skipped when nothing is abandoned.
 
@@ -491,6 +491,7 @@ class AMOABC(Algorithm):
         on = self.boundary_search > 0 and problem.n_ieq_constr > 0
         self.boundary_credit = OperatorCredit() if on else None
         self.n_boundary = 0
+        self._signed = np.zeros(problem.n_ieq_constr, dtype=bool)  # constraints seen < 0
         self._max_evals = max_evaluations(self.termination)
         self.phi.setup(self)
 
@@ -511,6 +512,8 @@ class AMOABC(Algorithm):
         self.n_invalid += n_invalid(CV)
         pruning = None if self.archive_pruning == "auto" else self.archive_pruning
         self.pareto_archive = ParetoArchive(self.archive_size, pruning).add(infills, X, F, CV)
+        if self.boundary_credit is not None:
+            self._note_signed(infills)
         Fs = F if self.weights is None else (F @ self.weights)[:, None]
         finite_budget = math.isfinite(self._max_evals)
         self.eps0 = initial_level(CV) if self.epsilon_until > 0 and finite_budget else 0.0
@@ -850,6 +853,7 @@ class AMOABC(Algorithm):
         arm = np.full(len(F), self.phase == BOUNDARY)
         credit = credit_of(self.pareto_archive, F_all, CV, self._CV[parents])
         self.boundary_credit.update(arm, credit)
+        self._note_signed(off)
         if self.phase == BOUNDARY:
             self.n_boundary += len(F)
             return
@@ -860,12 +864,18 @@ class AMOABC(Algorithm):
             return
         G_parent = np.asarray(self.pop[parents[rows]].get("G"), dtype=float)
         G = np.asarray(off[rows].get("G"), dtype=float)
-        located = located_rows(G_parent, G)
+        located = located_rows(G_parent, G, self._signed)
         rows, G_parent, G = rows[located], G_parent[located], G[located]
         if len(rows) == 0:
             return
-        M = crossing_points(self._X[parents[rows]], X[rows], G_parent, G)
+        M = crossing_points(self._X[parents[rows]], X[rows], G_parent, G, self._signed)
         self._crossings.append((parents[rows], M))
+
+    def _note_signed(self, pop: Population) -> None:
+        """Mark the inequality constraints that are negative somewhere in ``pop``."""
+        G = np.asarray(pop.get("G"), dtype=float).reshape(len(pop), -1)
+        with np.errstate(invalid="ignore"):
+            self._signed |= (G < 0).any(axis=0)
 
     def _boundary_candidates(self) -> tuple[np.ndarray, np.ndarray]:
         """The cycle's boundary candidates: at most ``boundary_search * n_sources`` crossings.

@@ -11,11 +11,13 @@ the segment, and the candidate is the first such crossing,
 
 .. math:: m = p + t (c - p), \\qquad t = \\min_j \\frac{-g_j(p)}{g_j(c) - g_j(p)},
 
-the false-position (regula falsi) step. It needs a constraint with slack at ``p``,
-``g_j(p) < 0`` (:func:`located_rows`). The path problems' constraints are overlap lengths, 0
-wherever a plan is feasible, so false position would put every candidate at ``p``; bisection
-there (the midpoint) lowered ``case1``'s median HV from 0.1691 to 0.1651 at 31 seeds (p 0.04).
-Such pairs, and equality constraints, are left alone. A candidate that lands infeasible again
+the false-position (regula falsi) step. It needs a *signed* constraint, one that has been
+negative somewhere (:func:`located_rows`); at a ``p`` exactly on the boundary, ``g_j(p) = 0``
+(BNH's extreme point ``x = (0, 0)``), the step is the smallest, ``t = T_CLIP``. The path
+problems' constraints are overlap lengths, 0 wherever a plan is feasible and never negative:
+false position would put every candidate next to ``p``, and bisection (the midpoint) lowered
+``case1``'s median HV from 0.1691 to 0.1651 at 31 seeds (p 0.04). Such pairs, and equality
+constraints, are left alone. A candidate that lands infeasible again
 makes a new, shorter pair with the same source in a later cycle, so the source closes in on the
 boundary. Only pairs whose candidate is not dominated by its source are kept
 (:func:`crossing_rows`), a move that made the objectives worse pointing away from the front,
@@ -71,16 +73,23 @@ def crossing_rows(
     return np.flatnonzero(crossed & ~dominated)
 
 
-def located_rows(G_parent: np.ndarray, G: np.ndarray) -> np.ndarray:
-    """Whether false position can place each crossing: a constraint goes from ``< 0`` to ``> 0``.
+def located_rows(
+    G_parent: np.ndarray, G: np.ndarray, signed: np.ndarray | None = None
+) -> np.ndarray:
+    """Whether false position can place each crossing: a constraint went from feasible to violated
+    with slack at the parent (``< 0``), or from exactly 0 where the constraint is signed.
 
-    A constraint that is exactly 0 at the parent tells no slack (an overlap length, 0 wherever
-    the solution is feasible), so it cannot locate the crossing.
+    A constraint is *signed* when it has been negative somewhere (``signed[j]``): 0 then means
+    on the boundary, and the crossing is at the parent. A constraint that has never been
+    negative (an overlap length, 0 wherever the solution is feasible) tells no slack, so it
+    cannot locate a crossing.
 
     Parameters
     ----------
     G_parent, G : ndarray, shape (n, n_ieq)
         Inequality constraint values of the feasible parents and of their candidates.
+    signed : ndarray of bool, shape (n_ieq,), optional
+        Which constraints have been negative (default: none).
 
     Returns
     -------
@@ -90,9 +99,20 @@ def located_rows(G_parent: np.ndarray, G: np.ndarray) -> np.ndarray:
     --------
     >>> located_rows(np.array([[-1.0, 0.0], [0.0, 0.0]]), np.array([[0.5, 2.0], [1.0, 2.0]]))
     array([ True, False])
+    >>> located_rows(np.array([[0.0, 0.0]]), np.array([[1.0, 2.0]]), np.array([True, False]))
+    array([ True])
     """
+    return _crossing(np.asarray(G_parent, dtype=float), np.asarray(G, dtype=float), signed).any(
+        axis=1
+    )
+
+
+def _crossing(Gp: np.ndarray, Gc: np.ndarray, signed: np.ndarray | None) -> np.ndarray:
     with np.errstate(invalid="ignore"):
-        return ((np.asarray(G_parent) < 0) & (np.asarray(G) > 0)).any(axis=1)
+        known = Gp < 0
+        if signed is not None:
+            known |= (Gp == 0) & np.asarray(signed, dtype=bool)
+        return known & (Gc > 0)
 
 
 def crossing_points(
@@ -100,6 +120,7 @@ def crossing_points(
     X: np.ndarray,
     G_parent: np.ndarray | None = None,
     G: np.ndarray | None = None,
+    signed: np.ndarray | None = None,
 ) -> np.ndarray:
     """Where each segment ``X_parent -> X`` crosses the boundary, by false position.
 
@@ -109,8 +130,9 @@ def crossing_points(
         Feasible parents and their infeasible candidates.
     G_parent, G : ndarray, shape (n, n_ieq), optional
         Their inequality constraint values (feasible where ``<= 0``). Without them, or on a row
-        where no constraint goes from ``< 0`` to ``> 0`` (see :func:`located_rows`), the
-        midpoint.
+        where no crossing is located (:func:`located_rows`), the midpoint.
+    signed : ndarray of bool, shape (n_ieq,), optional
+        Which constraints have been negative (:func:`located_rows`).
 
     Returns
     -------
@@ -129,8 +151,8 @@ def crossing_points(
     t = np.full(len(X), 0.5)
     if G_parent is not None and G is not None and np.shape(G)[1:] != (0,):
         Gp, Gc = np.asarray(G_parent, dtype=float), np.asarray(G, dtype=float)
+        cross = _crossing(Gp, Gc, signed)
         with np.errstate(divide="ignore", invalid="ignore"):
-            cross = (Gp < 0) & (Gc > 0)
             tj = np.where(cross, -Gp / (Gc - Gp), np.inf).min(axis=1)
         found = np.isfinite(tj)
         t[found] = np.clip(tj[found], T_CLIP, 1 - T_CLIP)
