@@ -65,6 +65,17 @@ def test_a_constraint_with_no_slack_at_the_parent_cannot_locate_the_crossing():
     np.testing.assert_allclose(crossing_points(Xp, Xc, Gp, Gc)[:, 0], [0.5, 0.25, 2 / 3])
 
 
+def test_a_signed_constraint_at_zero_is_on_the_boundary_so_the_step_is_the_smallest():
+    # BNH's g1 is 0 at its extreme point x = (0, 0) and negative elsewhere: signed
+    Gp, Gc = np.array([[0.0, -1.0]]), np.array([[2.0, -0.5]])
+    Xp, Xc = np.zeros((1, 1)), np.ones((1, 1))
+    assert not located_rows(Gp, Gc)[0]
+    assert located_rows(Gp, Gc, np.array([True, True]))[0]
+    assert crossing_points(Xp, Xc, Gp, Gc, np.array([True, True]))[0, 0] == T_CLIP
+    # signed or not, the second constraint never crossed
+    assert not located_rows(Gp, Gc, np.array([False, True]))[0]
+
+
 def test_path_problems_have_no_located_crossing_so_their_runs_are_unchanged():
     from pymoo_abc.cli.registry import get_problem_spec
 
