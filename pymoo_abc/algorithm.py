@@ -854,9 +854,8 @@ class AMOABC(Algorithm):
         credit = credit_of(self.pareto_archive, F_all, CV, self._CV[parents])
         self.boundary_credit.update(arm, credit)
         self._note_signed(off)
-        if self.phase == BOUNDARY:
+        if self.phase == BOUNDARY:  # its own crossings pair again in the next cycle
             self.n_boundary += len(F)
-            return
         rows = crossing_rows(self._CV[parents], self._F[parents], F, CV)
         if len(rows) and self.pareto_archive.feasible:
             rows = rows[self.pareto_archive.would_enter(F_all[rows], np.zeros(len(rows)))]
