@@ -128,6 +128,26 @@ def test_boundary_phase_runs_between_onlookers_and_scouts_on_tnk():
             assert phases[i - 1] == "onlooker"
 
 
+class _Carried(AMOABC):
+    """Records, after each boundary batch, how many crossings wait for the next cycle."""
+
+    def __init__(self, **kw):
+        super().__init__(**kw)
+        self.carried = []
+
+    def _advance(self, infills=None, **kwargs):
+        boundary = self.phase == BOUNDARY
+        out = super()._advance(infills=infills, **kwargs)
+        if boundary:
+            self.carried.append(sum(len(c[0]) for c in self._crossings))
+        return out
+
+
+def test_boundary_candidates_that_crossed_again_pair_in_the_next_cycle():
+    algo = minimize(get_problem("tnk"), _Carried(), ("n_eval", 3000), seed=1).algorithm
+    assert sum(n > 0 for n in algo.carried) > 10  # false position iterates over cycles
+
+
 def test_boundary_search_brings_tnks_archive_onto_the_boundary():
     problem = get_problem("tnk")
 
@@ -137,7 +157,7 @@ def test_boundary_search_brings_tnks_archive_onto_the_boundary():
         return np.median(np.abs(G).min(axis=1)), len(res.F)
 
     (on, n_on), (off, n_off) = closeness(1.0), closeness(0.0)
-    # measured at seeds 1-3: median |g| 0.0010-0.0015 on, 0.0056-0.0129 off; 40-50 points
+    # measured at seeds 1-3: median |g| 3e-5 to 4e-5 on, 0.0056-0.0129 off; 69-82 points
     # archived against 19-28
     assert on < off / 2
     assert n_on > n_off
@@ -158,8 +178,8 @@ def test_the_phase_is_large_where_the_front_is_on_the_boundary_and_small_where_n
         algo = minimize(get_problem(name), _Phases(), ("n_eval", 3000), seed=2).algorithm
         return sum(n for p, n in algo.batches if p == BOUNDARY)
 
-    # TNK's front is the boundary: measured 858-894 of 3000 evaluations at seeds 1-3. BNH's
-    # front is mostly inside: few moves cross to where the archive would take them (7-10
+    # TNK's front is the boundary: measured 946-950 of 3000 evaluations at seeds 1-3. BNH's
+    # front is mostly inside: few moves cross to where the archive would take them (12-24
     # candidates, seeds 1-3)
     assert spent("tnk") > 500
     assert spent("bnh") < 100
