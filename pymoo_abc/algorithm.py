@@ -362,10 +362,11 @@ class AMOABC(Algorithm):
         (:ref:`measured <defaults-epsilon>`).
     boundary_search : float
         Constrained problems: at most ``boundary_search * n_sources`` boundary candidates a
-        cycle, where moves went from a feasible source across the constraints' boundary
-        (:mod:`pymoo_abc.boundary`); fewer while they enter the archive less often than the
-        moves' candidates. In ``[0, 1]``; 0 switches the phase off. Default 1.0
-        (:ref:`measured <defaults-boundary>`). Unconstrained problems are not affected.
+        cycle (at least one while any move crossed), where moves went from a feasible source
+        across the constraints' boundary (:mod:`pymoo_abc.boundary`); fewer while they enter
+        the archive less often than the moves' candidates. In ``[0, 1]``; 0 switches the phase
+        off. Default 1.0 (:ref:`measured <defaults-boundary>`). Unconstrained problems are not
+        affected.
     output : Output
         The ``verbose=True`` display (default :class:`~pymoo_abc.output.AMOABCOutput`).
     **kwargs
