@@ -509,12 +509,12 @@ class AMOABC(Algorithm):
         return self._trim(pop)
 
     def _initialize_advance(self, infills: Population | None = None, **kwargs: Any) -> None:
-        X, F, CV = evaluated_arrays(self.problem, infills)
+        X, F, CV, G = self._arrays(infills)
         self.n_invalid += n_invalid(CV)
         pruning = None if self.archive_pruning == "auto" else self.archive_pruning
         self.pareto_archive = ParetoArchive(self.archive_size, pruning).add(infills, X, F, CV)
-        if self.boundary_credit is not None:
-            self._note_signed(infills)
+        if G is not None:
+            self._note_signed(G)
         Fs = F if self.weights is None else (F @ self.weights)[:, None]
         finite_budget = math.isfinite(self._max_evals)
         self.eps0 = initial_level(CV) if self.epsilon_until > 0 and finite_budget else 0.0
@@ -561,7 +561,7 @@ class AMOABC(Algorithm):
                 f"infills: expected the {len(self._parents)} evaluated solutions of the last ask()"
             )
         if len(infills):
-            X, F_all, CV = self._arrays(infills)
+            X, F_all, CV, G = self._arrays(infills)
             self.n_invalid += n_invalid(CV)
             self._asked = None
             self._pending.append((infills, X, F_all, CV))
@@ -575,7 +575,7 @@ class AMOABC(Algorithm):
                 if self._vanish is not None:
                     self._credit(F_all, CV)
                 if self.boundary_credit is not None:
-                    self._boundary_pairs(infills, X, F, F_all, CV)
+                    self._boundary_pairs(X, F, F_all, CV, G)
                 self._greedy(self._parents, infills, X, F, CV)
 
         if self._remaining() <= 0:
@@ -660,14 +660,17 @@ class AMOABC(Algorithm):
         remaining = self._remaining()
         return pop if remaining >= len(pop) else pop[: max(int(remaining), 0)]
 
-    def _arrays(self, pop: Population) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``X``, ``F`` and the constraint violation (1-D, 0 when feasible) of ``pop``.
+    def _arrays(self, pop: Population) -> tuple[np.ndarray, np.ndarray, np.ndarray, Any]:
+        """``X``, ``F``, the constraint violation (1-D, 0 when feasible) and ``G`` of ``pop``.
 
-        ``X`` is not read back when ``pop`` is the population the last ``ask`` handed out.
+        ``X`` is not read back when ``pop`` is the population the last ``ask`` handed out;
+        ``G`` is read (in the same pass) only for the boundary search, else ``None``.
         """
         asked = self._asked
         X = asked[1] if asked is not None and asked[0] is pop else None
-        return evaluated_arrays(self.problem, pop, X)
+        if self.boundary_credit is None:
+            return (*evaluated_arrays(self.problem, pop, X), None)
+        return evaluated_arrays(self.problem, pop, X, with_G=True)
 
     def _replace(self, idx, rows, off, X, F, CV) -> None:
         self.pop[idx] = off[rows]
@@ -848,13 +851,13 @@ class AMOABC(Algorithm):
             credit = credit_of(self.pareto_archive, F[rows], CV[rows], cv_parent)
             self.vanish_credit.update(arm, credit)
 
-    def _boundary_pairs(self, off: Population, X, F, F_all, CV) -> None:
+    def _boundary_pairs(self, X, F, F_all, CV, G) -> None:
         """Credit the last batch (arm: boundary or not); keep its boundary crossings' points."""
         parents = self._parents
         arm = np.full(len(F), self.phase == BOUNDARY)
         credit = credit_of(self.pareto_archive, F_all, CV, self._CV[parents])
         self.boundary_credit.update(arm, credit)
-        self._note_signed(off)
+        self._note_signed(G)
         if self.phase == BOUNDARY:  # its own crossings pair again in the next cycle
             self.n_boundary += len(F)
         rows = crossing_rows(self._CV[parents], self._F[parents], F, CV)
@@ -863,7 +866,7 @@ class AMOABC(Algorithm):
         if len(rows) == 0:
             return
         G_parent = np.asarray(self.pop[parents[rows]].get("G"), dtype=float)
-        G = np.asarray(off[rows].get("G"), dtype=float)
+        G = G[rows]
         located = located_rows(G_parent, G, self._signed)
         rows, G_parent, G = rows[located], G_parent[located], G[located]
         if len(rows) == 0:
@@ -871,9 +874,8 @@ class AMOABC(Algorithm):
         M = crossing_points(self._X[parents[rows]], X[rows], G_parent, G, self._signed)
         self._crossings.append((parents[rows], M))
 
-    def _note_signed(self, pop: Population) -> None:
-        """Mark the inequality constraints that are negative somewhere in ``pop``."""
-        G = np.asarray(pop.get("G"), dtype=float).reshape(len(pop), -1)
+    def _note_signed(self, G: np.ndarray) -> None:
+        """Mark the inequality constraints that are negative somewhere in ``G``."""
         with np.errstate(invalid="ignore"):
             self._signed |= (G < 0).any(axis=0)
 

@@ -76,13 +76,13 @@ def crossing_rows(
 def located_rows(
     G_parent: np.ndarray, G: np.ndarray, signed: np.ndarray | None = None
 ) -> np.ndarray:
-    """Whether false position can place each crossing: a constraint went from feasible to violated
-    with slack at the parent (``< 0``), or from exactly 0 where the constraint is signed.
+    """Whether false position can place each row's crossing of the boundary.
 
-    A constraint is *signed* when it has been negative somewhere (``signed[j]``): 0 then means
-    on the boundary, and the crossing is at the parent. A constraint that has never been
-    negative (an overlap length, 0 wherever the solution is feasible) tells no slack, so it
-    cannot locate a crossing.
+    It can where a constraint went from ``< 0`` at the parent to violated, or from exactly 0 on
+    a signed constraint. A constraint is *signed* when it has been negative somewhere
+    (``signed[j]``): 0 then means on the boundary, and the crossing is at the parent. A
+    constraint that has never been negative (an overlap length, 0 wherever the solution is
+    feasible) tells no slack, so it cannot locate a crossing.
 
     Parameters
     ----------

@@ -127,8 +127,8 @@ def population_arrays(pop: Population) -> tuple[np.ndarray, np.ndarray, np.ndarr
 
 
 def evaluated_arrays(
-    problem: Any, pop: Population, X: np.ndarray | None = None
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    problem: Any, pop: Population, X: np.ndarray | None = None, with_G: bool = False
+) -> tuple[np.ndarray, ...]:
     """``X``, ``F`` and the 1-D violation of the evaluated ``pop``, invalid rows marked.
 
     A row whose objectives or constraint values (``G``, ``H``) are not all finite gets
@@ -142,6 +142,9 @@ def evaluated_arrays(
         Evaluated individuals.
     X : ndarray, optional
         The variables of ``pop`` when the caller built it from them (saves reading them back).
+    with_G : bool
+        Also return the inequality constraint values, shape ``(n, n_ieq)`` as evaluated (read
+        in the same pass over the individuals: pymoo's ``Population.get`` loops over them).
     """
     constrained = problem.n_ieq_constr + problem.n_eq_constr > 0
     keys = ("F", "G", "H") if constrained else ("F",)
@@ -161,4 +164,7 @@ def evaluated_arrays(
     else:
         CV = np.zeros(n)
     F, CV = mark_invalid(F, CV)
+    if with_G:
+        G = values[1] if constrained else np.zeros((n, 0))
+        return X, F, CV, np.asarray(G, dtype=float).reshape(n, problem.n_ieq_constr)
     return X, F, CV

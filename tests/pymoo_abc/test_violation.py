@@ -34,6 +34,10 @@ def test_matches_pymoo_cv(name):
     assert np.array_equal(CV, np.maximum(pop.get("CV")[:, 0], 0.0))
     _, _, CV2 = evaluated_arrays(problem, pop, X)
     assert np.array_equal(CV2, CV)
+    *same, G = evaluated_arrays(problem, pop, X, with_G=True)
+    assert all(np.array_equal(a, b, equal_nan=True) for a, b in zip(same, (X, F, CV), strict=True))
+    expected = pop.get("G") if problem.n_ieq_constr else np.zeros((300, 0))
+    assert G.shape == (300, problem.n_ieq_constr) and np.array_equal(G, expected)
 
 
 def test_violation_without_constraints_is_zero():
