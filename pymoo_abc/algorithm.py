@@ -1,8 +1,9 @@
 """AMOABC: the (adaptive) multi-objective artificial bee colony as a pymoo ``Algorithm``.
 
 One *cycle* (one pymoo iteration, ``n_gen``) is the paper's three phases, and a boundary search
-on constrained problems, each one batch of candidates evaluated through pymoo's evaluator (so
-``ask``/``tell`` hands out one phase at a time):
+on constrained problems, evaluated through pymoo's evaluator in batches (``ask``/``tell`` hands
+out one batch at a time): the employed and the onlooker bees together (``one_batch=True``, the
+default), then the boundary candidates, then the scouts, each batch only when it has any:
 
 1. **employed**: every food source ``i`` makes one neighbour move (:mod:`pymoo_abc.search`) and
    greedy selection (:mod:`pymoo_abc.selection`) keeps the better of source and candidate; a
@@ -10,7 +11,13 @@ on constrained problems, each one batch of candidates evaluated through pymoo's 
    variables as one piece (Eq. 6 with one coefficient pair per bee) instead of scattered
    dimensions;
 2. **onlooker**: ``n_sources`` onlookers pick sources by the roulette of Eq. 7 over the fitness of
-   :mod:`pymoo_abc.fitness`, move and select the same way;
+   :mod:`pymoo_abc.fitness`, move and select the same way. With ``one_batch`` (the default) they
+   pick by the fitness at the start of the cycle and are evaluated with the employed bees, and
+   the batch's candidates meet their sources in order
+   (:func:`~pymoo_abc.selection.occurrence_rank`): an onlooker's candidate faces its source as
+   the employed bee and the onlookers before it left it. With ``one_batch=False`` the onlookers
+   are a batch of their own, after the employed bees' selection (the classic ABC), and the
+   onlookers on one source all face it as the employed bee left it;
 3. **boundary** (constrained problems, ``boundary_search > 0``): where a move of this cycle
    went from a feasible source to an infeasible candidate not dominated by it nor by the
    archive, the point where the segment crosses the constraints' boundary (false position on
@@ -122,7 +129,7 @@ from pymoo_abc.search import (
     segment_mask,
     waggle_move,
 )
-from pymoo_abc.selection import TIE_POLICIES, best_sources, greedy_replace
+from pymoo_abc.selection import TIE_POLICIES, best_sources, greedy_replace, occurrence_rank
 from pymoo_abc.validation import check_bool, check_choice, check_int, check_number
 from pymoo_abc.violation import NonFiniteWarning, evaluated_arrays, n_invalid
 
@@ -243,8 +250,8 @@ class AMOABC(Algorithm):
     ----------
     n_sources : int
         Food sources (= employed = onlooker bees); a cycle costs ``2 * n_sources`` evaluations
-        plus one per scout. Default 25, the best at 10,000 evaluations
-        (:ref:`measured <defaults-n-sources>`).
+        plus the boundary candidates and one per scout. Default 25, the best at 10,000
+        evaluations (:ref:`measured <defaults-n-sources>`).
     limit : int, optional
         Failed trials before a source is abandoned to a scout. Default ``n_sources * n_var``,
         the classic ``SN * D``; smaller limits did not help (:ref:`measured <defaults-limit>`).
@@ -367,6 +374,15 @@ class AMOABC(Algorithm):
         the archive less often than the moves' candidates. In ``[0, 1]``; 0 switches the phase
         off. Default 1.0 (:ref:`measured <defaults-boundary>`). Unconstrained problems are not
         affected.
+    one_batch : bool
+        Evaluate the employed and the onlooker bees of a cycle as one batch: the onlookers pick
+        their sources by the fitness at the start of the cycle, and every candidate faces its
+        source as the candidates before it in the batch left it. Half the evaluator calls of
+        ``False`` (the classic ABC: the onlookers choose after the employed bees' selection),
+        which is what costs time on problems whose evaluation has a fixed cost per call
+        (WFG9: 3.7 ms a call of 25 or of 100 solutions). Default ``True``: faster, and the
+        same hypervolume within noise on the standard suite and the paper's arenas
+        (:ref:`measured <defaults-one-batch>`).
     output : Output
         The ``verbose=True`` display (default :class:`~pymoo_abc.output.AMOABCOutput`).
     **kwargs
@@ -402,6 +418,7 @@ class AMOABC(Algorithm):
         waggle: bool = False,
         epsilon_until: float = 0.0,
         boundary_search: float = 1.0,
+        one_batch: bool = True,
         output: Output = AMOABC_OUTPUT,
         **kwargs: Any,
     ) -> None:
@@ -445,6 +462,7 @@ class AMOABC(Algorithm):
         self.waggle = check_bool("waggle", waggle)
         self.epsilon_until = check_number("epsilon_until", epsilon_until, 0, 1)
         self.boundary_search = check_number("boundary_search", boundary_search, 0, 1)
+        self.one_batch = check_bool("one_batch", one_batch)
         self.sampling = _check_sampling(sampling)
         self.initialization = Initialization(sampling)
 
@@ -535,6 +553,9 @@ class AMOABC(Algorithm):
         if self.phase == EMPLOYED:
             self.n_abandoned = 0
             parents = np.arange(self.n_sources)
+            if self.one_batch:
+                onlookers = roulette(self._source_fitness(), self.n_sources, self.random_state)
+                parents = np.concatenate([parents, onlookers])
         elif self.phase == ONLOOKER:
             parents = roulette(self._source_fitness(), self.n_sources, self.random_state)
         elif self.phase == BOUNDARY:
@@ -582,13 +603,13 @@ class AMOABC(Algorithm):
             if math.isfinite(self._max_evals):
                 self.termination.terminate()
             return self._end_cycle()
-        if self.phase == EMPLOYED:
+        if self.phase == EMPLOYED and not self.one_batch:
             self.phase = ONLOOKER
             return False
-        if self.phase == ONLOOKER and self._crossings:
+        if self.phase in (EMPLOYED, ONLOOKER) and self._crossings:
             self.phase = BOUNDARY
             return False
-        if self.phase in (ONLOOKER, BOUNDARY) and len(self._abandoned()) > 0:
+        if self.phase != SCOUT and len(self._abandoned()) > 0:
             self.phase = SCOUT
             return False
         return self._end_cycle()
@@ -832,8 +853,9 @@ class AMOABC(Algorithm):
     def _remember(self, parents: np.ndarray, take: np.ndarray, X: np.ndarray) -> None:
         """``waggle``: failed moves' sources forget, successful ones store their step's sign.
 
-        Call before the sources are replaced. As for the trial counter, a source that several
-        onlookers worked on keeps a memory if any of them succeeded (the last successful one's).
+        Call before the sources are replaced. As for the trial counter, with
+        ``one_batch=False`` a source that several onlookers worked on keeps a memory if any of
+        them succeeded (the last successful one's).
         """
         rows = np.flatnonzero(take)
         self.waggle_sign[parents[~take]] = 0.0
@@ -897,6 +919,23 @@ class AMOABC(Algorithm):
         return parents, M
 
     def _greedy(self, parents: np.ndarray, off: Population, X, F, CV) -> None:
+        """Greedy selection of the batch's candidates against their sources.
+
+        ``one_batch``: in rounds, the candidates of :func:`occurrence_rank` ``r`` against the
+        sources as round ``r - 1`` left them. Else all at once: of several candidates on one
+        source the last successful one wins, and its trial counter is reset if any of them
+        succeeded, raised by the failures otherwise.
+        """
+        if not self.one_batch:
+            self._greedy_round(parents, np.arange(len(parents)), off, X, F, CV)
+            return
+        rank = occurrence_rank(parents)
+        for r in range(int(rank.max()) + 1 if len(rank) else 0):
+            rows = np.flatnonzero(rank == r)
+            self._greedy_round(parents[rows], rows, off, X[rows], F[rows], CV[rows])
+
+    def _greedy_round(self, parents, rows_off, off: Population, X, F, CV) -> None:
+        """Greedy selection of the candidates ``off[rows_off]`` (``X``, ``F``, ``CV``)."""
         prefer = None
         if self.on_tie == "crowding":
             arch_F = self.pareto_archive.F
@@ -914,11 +953,11 @@ class AMOABC(Algorithm):
             self.random_state,
             prefer,
         )
-        # several onlookers may work on the same source: the last successful one wins, and
-        # the trial counter is reset if any of them succeeded, raised by the failures otherwise
         if self.waggle_sign is not None:
             self._remember(parents, take, X)
         rows = np.flatnonzero(take)
-        self._replace(parents[rows], rows, off, X, F, CV)
+        src = parents[rows]
+        self.pop[src] = off[rows_off[rows]]
+        self._X[src], self._F[src], self._CV[src] = X[rows], F[rows], CV[rows]
         np.add.at(self.trials, parents[~take], 1)
-        self.trials[parents[rows]] = 0
+        self.trials[src] = 0

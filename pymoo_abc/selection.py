@@ -151,3 +151,27 @@ def best_sources(F: np.ndarray, CV: np.ndarray, n: int) -> np.ndarray:
     infeasible = np.flatnonzero(~(CV <= 0))
     order.append(infeasible[np.argsort(CV[infeasible], kind="stable")])
     return np.concatenate(order)[:n]
+
+
+def occurrence_rank(idx: np.ndarray) -> np.ndarray:
+    """How many equal entries come before each entry of ``idx`` (0 at a value's first).
+
+    The rounds of a batch in which several candidates face the same source in order: the
+    candidates of rank ``r`` meet their sources as the candidates of rank ``r - 1`` left them.
+
+    Parameters
+    ----------
+    idx : ndarray of int, shape (n,)
+        Source indices, in the batch's order.
+
+    Returns
+    -------
+    ndarray of int, shape (n,)
+    """
+    idx = np.asarray(idx)
+    order = np.argsort(idx, kind="stable")
+    ordered = idx[order]
+    first = np.flatnonzero(np.r_[True, ordered[1:] != ordered[:-1]]) if len(idx) else order
+    rank = np.empty(len(idx), dtype=int)
+    rank[order] = np.arange(len(idx)) - np.repeat(first, np.diff(np.r_[first, len(idx)]))
+    return rank

@@ -149,15 +149,17 @@ def test_seed_reproducibility():
     assert not np.array_equal(a.F, c.F)
 
 
-def test_ask_tell_matches_minimize():
+@pytest.mark.parametrize("one_batch", [True, False])
+def test_ask_tell_matches_minimize(one_batch):
     problem = get_problem("zdt1")
-    alg = AMOABC(n_sources=10)
+    alg = AMOABC(n_sources=10, one_batch=one_batch)
     alg.setup(problem, termination=("n_eval", 400), seed=3)
     phases = []
+    batch = 20 if one_batch else 10  # the employed bees, and the onlookers with them or not
     while alg.has_next():
         pop = alg.ask()
         phases.append(alg.phase)
-        largest = 40 if not phases[:-1] else 10  # the initial sample: 4 * n_sources
+        largest = 40 if not phases[:-1] else batch  # the initial sample: 4 * n_sources
         assert isinstance(pop, Population) and 0 < len(pop) <= largest
         F = problem.evaluate(pop.get("X"))
         pop.set("F", F)
@@ -165,9 +167,9 @@ def test_ask_tell_matches_minimize():
         alg.tell(infills=pop)
     res = alg.result()
     assert alg.evaluator.n_eval == 400
-    ref = minimize(problem, AMOABC(n_sources=10), ("n_eval", 400), seed=3)
+    ref = minimize(problem, AMOABC(n_sources=10, one_batch=one_batch), ("n_eval", 400), seed=3)
     assert np.array_equal(res.F, ref.F)
-    assert {"employed", "onlooker"} <= set(phases)
+    assert set(phases) == ({"employed"} if one_batch else {"employed", "onlooker"})
 
 
 def test_history_callback_and_verbose(capsys):
@@ -376,7 +378,7 @@ class _ReseedRecording(AMOABC):
         super()._reseed()
         went = stale[self.trials[stale] == 0]
         self.moved.append((stale, went, X_before, self._X[went].copy(), n_arch,
-                           self.pareto_archive.X.copy()))
+                           self.pareto_archive.X.copy(), self.n_boundary))
 
 
 def test_reseeded_sources_sit_on_archive_members():
@@ -390,7 +392,7 @@ def test_reseeded_sources_sit_on_archive_members():
         assert on_archive.mean() >= 0.5  # measured 0.5-1.0 per cycle (seeds 1-4)
     moved = res.algorithm.moved
     assert sum(len(went) for _, went, *_ in moved) > 20
-    for stale, went, _, X_went, _, X_arch in moved:  # each moved source is an archive member
+    for stale, went, _, X_went, _, X_arch, _ in moved:  # each moved source is an archive member
         assert len(went) == len(stale)
         assert all((X_arch == x).all(axis=1).any() for x in X_went)
 
@@ -400,9 +402,9 @@ def test_with_the_boundary_search_a_small_archive_takes_one_stale_source_per_fre
     algo = _ReseedRecording(n_sources=10, reseed_after=1)
     res = minimize(get_problem("tnk"), algo, ("n_gen", 40), seed=seed)
     full = small = 0
-    for stale, went, X_before, X_went, n_arch, X_arch in res.algorithm.moved:
+    for stale, went, X_before, X_went, n_arch, X_arch, n_boundary in res.algorithm.moved:
         assert all((X_arch == x).all(axis=1).any() for x in X_went)
-        if n_arch >= 10:  # every stale source moved
+        if n_arch >= 10 or n_boundary == 0:  # every stale source moved
             assert len(went) == len(stale)
             full += 1
         elif len(stale):  # one source per member, none onto a member a source held

@@ -117,15 +117,17 @@ class _Phases(AMOABC):
         return pop
 
 
-def test_boundary_phase_runs_between_onlookers_and_scouts_on_tnk():
-    algo = minimize(get_problem("tnk"), _Phases(n_sources=20), ("n_eval", 3000), seed=1).algorithm
+@pytest.mark.parametrize("one_batch", [True, False])
+def test_boundary_phase_runs_between_onlookers_and_scouts_on_tnk(one_batch):
+    algo = _Phases(n_sources=20, one_batch=one_batch)
+    algo = minimize(get_problem("tnk"), algo, ("n_eval", 3000), seed=1).algorithm
     phases = [p for p, _ in algo.batches]
     sizes = [n for p, n in algo.batches if p == BOUNDARY]
     assert len(sizes) > 20
     assert max(sizes) <= 20  # boundary_search=1.0: at most n_sources per cycle
     for i, p in enumerate(phases):
-        if p == BOUNDARY:
-            assert phases[i - 1] == "onlooker"
+        if p == BOUNDARY:  # after the onlookers, which are in the employed batch or not
+            assert phases[i - 1] == ("employed" if one_batch else "onlooker")
 
 
 class _Carried(AMOABC):

@@ -81,7 +81,7 @@ class Box(Problem):
 def changed_rows(**kw):
     """Each employed candidate's changed variables, after the initial colony (ask/tell)."""
     problem = Box()
-    algo = AMOABC(n_sources=30, **kw)
+    algo = AMOABC(n_sources=30, one_batch=False, **kw)
     algo.setup(problem, termination=("n_eval", 10000), seed=3)
     pop = algo.ask()
     algo.evaluator.eval(problem, pop)

@@ -106,7 +106,7 @@ def phases(problem, n_eval=1500, seed=1, **kw):
 def test_memory_set_on_success_cleared_on_failure(name, kw):
     problem = get_problem(name)
     set_, cleared = 0, 0
-    for phase, parents, V, X_src, memory, algo in phases(problem, **kw):
+    for phase, parents, V, X_src, memory, algo in phases(problem, one_batch=False, **kw):
         if phase != "employed" or not algo.has_next():  # one bee per source; no re-seeding yet
             continue
         assert np.array_equal(parents, np.arange(len(X_src)))
