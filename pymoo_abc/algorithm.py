@@ -73,8 +73,9 @@ Every evaluated candidate is offered to the external Pareto archive (:mod:`pymoo
 which is what ``opt``, ``res.X`` and ``res.F`` report. While nothing feasible has been found it
 holds the least infeasible solution, which ``res`` reports, as for every pymoo algorithm, only
 with ``minimize(..., return_least_infeasible=True)`` (else ``None``). The archive is updated
-once per cycle, with all of the cycle's candidates (halving the pruning work; the onlookers'
-guides come from the archive as it was at the start of the cycle). A batch never asks for more
+once per cycle, with all of the cycle's candidates (halving the pruning work; with
+``one_batch=False`` the onlookers' guides come from the archive as it was at the start of the
+cycle, as every guide does with ``one_batch``). A batch never asks for more
 evaluations than an evaluation-limited termination has left: the last one is trimmed.
 
 An evaluation with a NaN or infinite objective or constraint value is invalid

@@ -4,12 +4,13 @@ A maintenance script: from the repository root, run
 
     python docs/scripts/variant_bench.py --seeds 11 --problems zdt1 zdt3 zdt4 dtlz2 dtlz4 tnk
 
-(``--n-eval`` defaults to 10,000; ``--variants`` picks among :data:`VARIANTS`, ``--baseline``
-the one the others are tested against, default ``none``). Every run is judged as ``pymoo-abc
-bench`` judges it: the normalised HV on suite problems, the raw HV against the bench's
-reference point on arenas, which start from their prioritized plan. It prints one line per
-problem: the median HV of the baseline, then of each variant with the two-sided Wilcoxon
-rank-sum test against the baseline (``+``/``-`` significantly higher/lower at 5 %, ``=`` not).
+(``--n-eval`` defaults to 10,000, ``--first-seed`` to 1; ``--variants`` picks among
+:data:`VARIANTS`, ``--baseline`` the one the others are tested against, default ``none``).
+Every run is judged as ``pymoo-abc bench`` judges it: the normalised HV on suite problems, the
+raw HV against the bench's reference point on arenas, which start from their prioritized plan.
+It prints one line per problem: the median HV of the baseline, then of each variant with the
+two-sided Wilcoxon rank-sum test against the baseline (``+``/``-`` significantly higher/lower at
+5 %, ``=`` not).
 """
 
 from __future__ import annotations
@@ -66,6 +67,8 @@ VARIANTS = {
     "eps03": {"epsilon_until": 0.3},
     "eps05": {"epsilon_until": 0.5},
     "eps08": {"epsilon_until": 0.8},
+    # the employed and onlooker bees as two batches (the classic ABC's order)
+    "twobatches": {"one_batch": False},
 }
 
 
@@ -95,6 +98,7 @@ def main() -> None:
     parser.add_argument("--variants", nargs="+", choices=VARIANTS, default=["none", "default"])
     parser.add_argument("--baseline", choices=VARIANTS, default="none")
     parser.add_argument("--seeds", type=POSITIVE, default=11)
+    parser.add_argument("--first-seed", type=POSITIVE, default=1)
     parser.add_argument("--n-eval", type=POSITIVE, default=10000)
     parser.add_argument("--workers", type=POSITIVE, default=2)
     args = parser.parse_args()
@@ -102,7 +106,7 @@ def main() -> None:
     if unknown:
         parser.error(f"unknown problem(s): {', '.join(unknown)} (see pymoo-abc list)")
     variants = list(dict.fromkeys([args.baseline, *args.variants]))
-    seeds = range(1, args.seeds + 1)
+    seeds = range(args.first_seed, args.first_seed + args.seeds)
     jobs = [(p, v, s, args.n_eval) for p in args.problems for v in variants for s in seeds]
     with ProcessPoolExecutor(args.workers) as pool:
         hv = dict(zip(jobs, pool.map(run, jobs), strict=True))
