@@ -41,7 +41,7 @@ from __future__ import annotations
 
 import numpy as np
 
-REPAIRS = ("clip", "random", "reflect", "mixed")
+REPAIRS = ("clip", "random", "reflect")
 
 #: ``dim_rate="auto"``: this rate up to ``AUTO_MAX_VARS`` variables, ``1 / n_var`` beyond
 AUTO_DIM_RATE = 0.1
@@ -233,8 +233,7 @@ def repair_bounds(
 
     ``"clip"`` sets a violating value to the bound; ``"random"`` draws it uniformly between the
     parent's value and the violated bound (it approaches the bound but rarely lands on it);
-    ``"reflect"`` mirrors it at the bound (then clips, for huge steps); ``"mixed"`` clips or
-    reflects each violating value with probability 1/2 (one draw per violating value).
+    ``"reflect"`` mirrors it at the bound (then clips, for huge steps).
     """
     if method == "clip":
         return np.clip(V, xl, xu)
@@ -243,12 +242,7 @@ def repair_bounds(
         u = random_state.random(V.shape)
         V = np.where(low, xl + u * (X - xl), V)
         V = np.where(high, xu - u * (xu - X), V)
-    elif method in ("reflect", "mixed"):
-        if method == "mixed":
-            out = np.flatnonzero(low | high)
-            flip = np.zeros(V.shape, dtype=bool)
-            flip.flat[out] = random_state.random(len(out)) < 0.5
-            low, high = low & flip, high & flip
+    elif method == "reflect":
         V = np.where(low, 2 * xl - V, V)
         V = np.where(high, 2 * xu - V, V)
     else:

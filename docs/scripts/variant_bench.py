@@ -69,6 +69,8 @@ VARIANTS = {
     "eps08": {"epsilon_until": 0.8},
     # the employed and onlooker bees as two batches (the classic ABC's order)
     "twobatches": {"one_batch": False},
+    # the repair of coordinates that leave the bounds
+    "reflect": {"repair": "reflect"},
 }
 
 
