@@ -73,9 +73,8 @@ Every evaluated candidate is offered to the external Pareto archive (:mod:`pymoo
 which is what ``opt``, ``res.X`` and ``res.F`` report. While nothing feasible has been found it
 holds the least infeasible solution, which ``res`` reports, as for every pymoo algorithm, only
 with ``minimize(..., return_least_infeasible=True)`` (else ``None``). The archive is updated
-once per cycle, with all of the cycle's candidates (halving the pruning work; with
-``one_batch=False`` the onlookers' guides come from the archive as it was at the start of the
-cycle, as every guide does with ``one_batch``). A batch never asks for more
+once per cycle, with all of the cycle's candidates (halving the pruning work; every guide of a
+cycle comes from the archive as it was at the cycle's start). A batch never asks for more
 evaluations than an evaluation-limited termination has left: the last one is trimmed.
 
 An evaluation with a NaN or infinite objective or constraint value is invalid
@@ -381,8 +380,9 @@ class AMOABC(Algorithm):
         source as the candidates before it in the batch left it. Half the evaluator calls of
         ``False`` (the classic ABC: the onlookers choose after the employed bees' selection),
         which is what costs time on problems whose evaluation has a fixed cost per call
-        (WFG9: 3.7 ms a call of 25 or of 100 solutions). Default ``True``: faster, and the
-        same hypervolume within noise on the standard suite and the paper's arenas
+        (pymoo's WFG9: 3.7 ms a call of 25 solutions, 4.7 ms of 100). Default ``True``: of the
+        standard suite and the paper's arenas its median HV differed significantly only on
+        DTLZ5 and ``case1`` (higher) and ``case2_three`` (lower by 6e-9 of 160.66)
         (:ref:`measured <defaults-one-batch>`).
     output : Output
         The ``verbose=True`` display (default :class:`~pymoo_abc.output.AMOABCOutput`).
