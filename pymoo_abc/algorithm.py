@@ -380,9 +380,10 @@ class AMOABC(Algorithm):
         source as the candidates before it in the batch left it. Half the evaluator calls of
         ``False`` (the classic ABC: the onlookers choose after the employed bees' selection),
         which is what costs time on problems whose evaluation has a fixed cost per call
-        (pymoo's WFG9: 3.7 ms a call of 25 solutions, 4.7 ms of 100). Default ``True``: of the
-        standard suite and the paper's arenas its median HV differed significantly only on
-        DTLZ5 and ``case1`` (higher) and ``case2_three`` (lower by 6e-9 of 160.66)
+        (pymoo's WFG9: 3.7 ms a call of 25 solutions, 4.7 ms of 100). Default ``True``: at
+        10,000 evaluations, of the standard suite and the paper's arenas its median HV
+        differed significantly only on DTLZ5 and ``case1`` (higher) and ``case2_three`` (lower
+        by 6e-9 of 160.66); at 3,000, ``case2_four`` fell from 269.15 to 264.43
         (:ref:`measured <defaults-one-batch>`).
     output : Output
         The ``verbose=True`` display (default :class:`~pymoo_abc.output.AMOABCOutput`).
