@@ -555,8 +555,10 @@ class AMOABC(Algorithm):
         if self.phase == EMPLOYED:
             self.n_abandoned = 0
             parents = np.arange(self.n_sources)
+            if self.one_batch or self.phi.needs_fitness:
+                fitness = self._source_fitness()  # once per batch, for the roulette and phi
             if self.one_batch:
-                onlookers = roulette(self._source_fitness(), self.n_sources, self.random_state)
+                onlookers = roulette(fitness, self.n_sources, self.random_state)
                 parents = np.concatenate([parents, onlookers])
         elif self.phase == ONLOOKER:
             parents = roulette(self._source_fitness(), self.n_sources, self.random_state)
@@ -750,8 +752,6 @@ class AMOABC(Algorithm):
     def _neighbours(self, parents: np.ndarray) -> np.ndarray:
         rng, n_var = self.random_state, self.problem.n_var
         X_src = self._X
-        if self.phase == EMPLOYED and self.phi.needs_fitness:
-            self._source_fitness()
         X = X_src[parents]
         partner = X_src[partners(parents, self.n_sources, rng)]
         shape = (len(parents), n_var)
@@ -929,37 +929,34 @@ class AMOABC(Algorithm):
         succeeded, raised by the failures otherwise.
         """
         if not self.one_batch:
-            self._greedy_round(parents, np.arange(len(parents)), off, X, F, CV)
+            self._greedy_rows(parents, np.arange(len(parents)), off, X, F, CV)
             return
         rank = occurrence_rank(parents)
         for r in range(int(rank.max()) + 1 if len(rank) else 0):
-            rows = np.flatnonzero(rank == r)
-            self._greedy_round(parents[rows], rows, off, X[rows], F[rows], CV[rows])
+            self._greedy_rows(parents, np.flatnonzero(rank == r), off, X, F, CV)
 
-    def _greedy_round(self, parents, rows_off, off: Population, X, F, CV) -> None:
-        """Greedy selection of the candidates ``off[rows_off]`` (``X``, ``F``, ``CV``)."""
+    def _greedy_rows(self, parents, rows, off: Population, X, F, CV) -> None:
+        """Greedy selection of the batch's rows ``rows`` against their sources ``parents[rows]``."""
+        parents, F_rows, CV_rows = parents[rows], F[rows], CV[rows]
         prefer = None
         if self.on_tie == "crowding":
             arch_F = self.pareto_archive.F
             if self.weights is None and self.pareto_archive.feasible:
-                prefer = isolation(F, arch_F) > isolation(self._F[parents], arch_F)
+                prefer = isolation(F_rows, arch_F) > isolation(self._F[parents], arch_F)
             else:
                 prefer = np.zeros(len(parents), dtype=bool)
         eps = self.epsilon()
         take = greedy_replace(
             self._F[parents],
             relax(self._CV[parents], eps),
-            F,
-            relax(CV, eps),
+            F_rows,
+            relax(CV_rows, eps),
             self.on_tie,
             self.random_state,
             prefer,
         )
         if self.waggle_sign is not None:
-            self._remember(parents, take, X)
-        rows = np.flatnonzero(take)
-        src = parents[rows]
-        self.pop[src] = off[rows_off[rows]]
-        self._X[src], self._F[src], self._CV[src] = X[rows], F[rows], CV[rows]
+            self._remember(parents, take, X[rows])
+        self._replace(parents[take], rows[take], off, X, F, CV)
         np.add.at(self.trials, parents[~take], 1)
-        self.trials[src] = 0
+        self.trials[parents[take]] = 0

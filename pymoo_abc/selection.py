@@ -171,7 +171,7 @@ def occurrence_rank(idx: np.ndarray) -> np.ndarray:
     idx = np.asarray(idx)
     order = np.argsort(idx, kind="stable")
     ordered = idx[order]
-    first = np.flatnonzero(np.r_[True, ordered[1:] != ordered[:-1]]) if len(idx) else order
+    first = np.flatnonzero(np.r_[True, ordered[1:] != ordered[:-1]])
     rank = np.empty(len(idx), dtype=int)
     rank[order] = np.arange(len(idx)) - np.repeat(first, np.diff(np.r_[first, len(idx)]))
     return rank
