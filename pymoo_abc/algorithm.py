@@ -28,7 +28,10 @@ default), then the boundary candidates, then the scouts, each batch only when it
    locate it (one that has been negative somewhere); it is not the paper's. ``n_boundary``
    counts its evaluations.
 4. **scout**: up to ``n_scouts`` sources whose trial counter exceeds ``limit`` are abandoned and
-   replaced by uniform random points (Eq. 8). The phase is skipped when nothing is abandoned.
+   replaced by uniform random points (Eq. 8). While nothing feasible has been found, a source
+   is abandoned after ``infeasible_limit`` failures in a row instead, and its scout restarts
+   from the least infeasible solution with a few variables redrawn uniformly (not the paper's).
+   The phase is skipped when nothing is abandoned.
 
 The colony starts from the ``n_sources`` best (NSGA-II's ranking) of an initial sample of
 ``n_initial`` solutions (default ``4 * n_sources``), all of which are offered to the archive.
@@ -257,6 +260,15 @@ class AMOABC(Algorithm):
         the classic ``SN * D``; smaller limits did not help (:ref:`measured <defaults-limit>`).
     n_scouts : int
         Most sources abandoned per cycle. Default 1, the paper's; 0 disables the scouts.
+    infeasible_limit : int or None
+        While nothing feasible has been found (the archive holds the least infeasible
+        solution), a source that has failed this many times in a row is abandoned instead of
+        after ``limit``, and its scout *restarts* from the least infeasible solution with each
+        variable redrawn uniformly with probability ``dim_rate_`` (one at least) instead of a
+        uniform point: the colony, which gathers on one basin of the violation, keeps trying
+        other basins a few variables at a time. ``None``: the classic scouts throughout. Default
+        10; problems feasible from their first evaluation are not affected
+        (:ref:`measured <defaults-infeasible-limit>`).
     sampling : Sampling, Population or ndarray
         Initial sample, as in pymoo's NSGA2 (default uniform random); at least ``n_sources``
         rows, the first ``n_initial`` used. NaN or infinite variables raise ``ValueError``.
@@ -397,6 +409,7 @@ class AMOABC(Algorithm):
         n_sources: int = 25,
         limit: int | None = None,
         n_scouts: int = 1,
+        infeasible_limit: int | None = 10,
         sampling: Sampling | Population | np.ndarray = FLOAT_RANDOM_SAMPLING,
         archive_size: int = 100,
         archive_pruning: str = "auto",
@@ -432,6 +445,11 @@ class AMOABC(Algorithm):
         self.n_sources = check_int("n_sources", n_sources, low=2)
         self.limit = None if limit is None else check_int("limit", limit, low=1)
         self.n_scouts = check_int("n_scouts", n_scouts, low=0)
+        self.infeasible_limit = (
+            None
+            if infeasible_limit is None
+            else check_int("infeasible_limit", infeasible_limit, low=1)
+        )
         self.archive_size = check_int("archive_size", archive_size, low=1)
         self.archive_pruning = check_choice(
             "archive_pruning", archive_pruning, ("auto", *CROWDING_LABELS)
@@ -572,8 +590,7 @@ class AMOABC(Algorithm):
         if self.phase == BOUNDARY:
             X = X[: len(parents)]
         elif self.phase == SCOUT:
-            u = self.random_state.random((len(parents), self.problem.n_var))
-            X = self.xl + u * (self.xu - self.xl)
+            X = self._scouts(len(parents))
         else:
             X = self._neighbours(parents)
         pop = Population.new(X=X)
@@ -709,11 +726,30 @@ class AMOABC(Algorithm):
             self.fitness = weighted_fitness(self._F[:, 0], CV)
         return self.fitness
 
+    def _restarting(self) -> bool:
+        """Whether the scouts restart from the least infeasible solution (``infeasible_limit``)."""
+        arch = self.pareto_archive
+        return self.infeasible_limit is not None and len(arch) > 0 and not arch.feasible
+
     def _abandoned(self) -> np.ndarray:
-        over = np.flatnonzero(self.trials > self.limit_)
+        if self._restarting():  # failed infeasible_limit times in a row
+            over = np.flatnonzero(self.trials >= self.infeasible_limit)
+        else:  # the classic rule: the trial counter exceeds limit
+            over = np.flatnonzero(self.trials > self.limit_)
         if len(over) > self.n_scouts:
             over = over[np.argsort(-self.trials[over], kind="stable")[: self.n_scouts]]
         return over
+
+    def _scouts(self, n: int) -> np.ndarray:
+        """``n`` scouts: uniform points (Eq. 8), or, while :meth:`_restarting`, the least
+        infeasible solution with each variable redrawn uniformly with probability ``dim_rate_``
+        (one at least, :func:`~pymoo_abc.search.move_mask`)."""
+        rng = self.random_state
+        X = self.xl + rng.random((n, self.problem.n_var)) * (self.xu - self.xl)
+        if self._restarting():
+            redraw = move_mask(n, self.problem.n_var, self.dim_rate_, rng)
+            X = np.where(redraw, X, self.pareto_archive.X[0])
+        return X
 
     def _guide_weights(self) -> np.ndarray:
         if self._guide_p is None or len(self._guide_p) != len(self.pareto_archive):

@@ -29,6 +29,9 @@ POSITIVE = int_between(1)
 #: every vanishing move recombined, ``reseed_after=20``: the defaults before ``vanish_rate``
 _ALWAYS20 = {"vanish_rate": 1.0, "reseed_after": 20}
 
+#: the classic scouts also while nothing feasible is archived: the default before it
+_CLASSIC = {"infeasible_limit": None}
+
 #: name -> AMOABC keyword arguments
 VARIANTS = {
     "none": {"mutation": None},
@@ -71,6 +74,20 @@ VARIANTS = {
     "twobatches": {"one_batch": False},
     # the repair of coordinates that leave the bounds
     "reflect": {"repair": "reflect"},
+    # the scouts while nothing feasible is archived (infeasible_limit)
+    "classicscouts": {"infeasible_limit": None},
+    "ilimit5": {"infeasible_limit": 5},
+    "ilimit20": {"infeasible_limit": 20},
+    # levers tried on the standard suite's remaining losses, and dropped (measured before
+    # infeasible_limit, against "classicscouts")
+    "step10": {**_CLASSIC, "min_step": 0.1},
+    "step100": {**_CLASSIC, "min_step": 1.0},
+    "phiabc": {**_CLASSIC, "phi": "abc"},
+    "sources50": {**_CLASSIC, "n_sources": 50},
+    "gcross05": {**_CLASSIC, "guide_crossover": 0.5},
+    "limit5": {**_CLASSIC, "limit": 5},
+    "limit9x3": {**_CLASSIC, "limit": 9, "n_scouts": 3},
+    "randomrepair": {**_CLASSIC, "repair": "random"},
 }
 
 
