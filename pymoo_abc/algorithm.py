@@ -106,7 +106,7 @@ from pymoo.util.display.output import Output
 
 from pymoo_abc.archive import CROWDING_LABELS, ParetoArchive, empty_front
 from pymoo_abc.boundary import crossing_points, crossing_rows, located_rows
-from pymoo_abc.budget import max_evaluations
+from pymoo_abc.budget import max_evaluations, max_generations
 from pymoo_abc.credit import OperatorCredit, credit_of
 from pymoo_abc.diversity import guide_probabilities, isolation, unheld_picks
 from pymoo_abc.epsilon import initial_level, level, relax
@@ -321,6 +321,15 @@ class AMOABC(Algorithm):
     repair : {"clip", "random", "reflect"}
         How a coordinate that leaves the bounds is brought back. Default ``"clip"``; ``"random"``
         was worse on ZDT1 (:ref:`measured <defaults-repair>`).
+    reflect_until : float
+        Over the first ``reflect_until`` of the run (of the evaluation budget, else of the
+        generation limit; without either, never) a coordinate that leaves the bounds is
+        mirrored at the bound (``"reflect"``) instead of repaired by ``repair``. Clipping puts
+        coordinates exactly on the bounds, where a young colony can settle into a corner that
+        only a move of all of them together leaves (WFG6 and WFG9: every distance variable on
+        a bound); after the first share, clipping reaches the optima that lie on a bound.
+        Default 0 (off): at 0.2 it raised WFG6, WFG9, MW2 and OSY, and lost the paper's
+        ``case1`` and, slightly, ZDT1 and ZDT3 (:ref:`measured <defaults-reflect-until>`).
     n_initial : int, optional
         Size of the initial sample, all evaluated; its ``n_sources`` best
         (:func:`~pymoo_abc.selection.best_sources`) become the sources (``n_sources``: the
@@ -421,6 +430,7 @@ class AMOABC(Algorithm):
         guide: str = "crowding",
         reseed_after: int | None = 10,
         repair: str = "clip",
+        reflect_until: float = 0.0,
         n_initial: int | None = None,
         segment_rate: float = 0.5,
         segment_guidance: float = 3.0,
@@ -465,6 +475,7 @@ class AMOABC(Algorithm):
             None if reseed_after is None else check_int("reseed_after", reseed_after, low=1)
         )
         self.repair = check_choice("repair", repair, REPAIRS)
+        self.reflect_until = check_number("reflect_until", reflect_until, 0, 1)
         self.n_initial = (
             None if n_initial is None else check_int("n_initial", n_initial, low=self.n_sources)
         )
@@ -495,7 +506,7 @@ class AMOABC(Algorithm):
         self._parents: np.ndarray | None = None
         self._asked: tuple[Population, np.ndarray] | None = None  # last infill and its X
         self._pending: list[tuple[Population, np.ndarray, np.ndarray, np.ndarray]] = []
-        self._max_evals = math.inf
+        self._max_evals = self._max_gen = math.inf
         self._guide_p: np.ndarray | None = None  # crowding guide weights, once per cycle
         self.n_invalid = 0  # evaluations with a NaN or infinite objective or constraint
         self.n_boundary = 0  # evaluations spent on boundary candidates
@@ -532,6 +543,7 @@ class AMOABC(Algorithm):
         self.n_boundary = 0
         self._signed = np.zeros(problem.n_ieq_constr, dtype=bool)  # constraints seen < 0
         self._max_evals = max_evaluations(self.termination)
+        self._max_gen = max_generations(self.termination)
         self.phi.setup(self)
 
     def _initialize_infill(self) -> Population:
@@ -695,6 +707,21 @@ class AMOABC(Algorithm):
         until = self.epsilon_until * self._max_evals
         return level(self.eps0, self.evaluator.n_eval, until) if self.eps0 > 0 else 0.0
 
+    def _progress(self) -> float:
+        """Share of the run spent: of the evaluation budget, else of the cycles (else 0)."""
+        if math.isfinite(self._max_evals):
+            return self.evaluator.n_eval / max(self._max_evals, 1.0)
+        if math.isfinite(self._max_gen):
+            return (self.n_iter - 1) / max(self._max_gen, 1.0)
+        return 0.0
+
+    def _repair_now(self) -> str:
+        """``"reflect"`` over the first ``reflect_until`` of a limited run, else ``repair``."""
+        limited = math.isfinite(self._max_evals) or math.isfinite(self._max_gen)
+        if limited and self._progress() < self.reflect_until:
+            return "reflect"
+        return self.repair
+
     def _remaining(self) -> float:
         return self._max_evals - self.evaluator.n_eval
 
@@ -803,7 +830,7 @@ class AMOABC(Algorithm):
             V = self._segment_moves(V, X, partner, guide)
         if self.waggle_sign is not None:
             V = self._waggle_moves(V, parents, partner, phi, guide, psi)
-        V = repair_bounds(V, X, self.xl, self.xu, self.repair, rng)
+        V = repair_bounds(V, X, self.xl, self.xu, self._repair_now(), rng)
         if self.min_step > 0 and self.vanish_rate_ != 0 and guide is not None:
             # while nothing feasible is archived every guide is the one least infeasible
             # solution, and recombining with it would gather the colony onto it

@@ -74,6 +74,10 @@ VARIANTS = {
     "twobatches": {"one_batch": False},
     # the repair of coordinates that leave the bounds
     "reflect": {"repair": "reflect"},
+    "reflect10": {"reflect_until": 0.1},
+    "reflect15": {"reflect_until": 0.15},
+    "reflect20": {"reflect_until": 0.2},
+    "reflect30": {"reflect_until": 0.3},
     # the scouts while nothing feasible is archived (infeasible_limit)
     "classicscouts": {"infeasible_limit": None},
     "ilimit5": {"infeasible_limit": 5},
