@@ -712,7 +712,7 @@ class AMOABC(Algorithm):
         if math.isfinite(self._max_evals):
             return self.evaluator.n_eval / max(self._max_evals, 1.0)
         if math.isfinite(self._max_gen):
-            return (self.n_iter - 1) / max(self._max_gen, 1.0)
+            return ((self.n_iter or 1) - 1) / max(self._max_gen, 1.0)
         return 0.0
 
     def _repair_now(self) -> str:

@@ -48,14 +48,18 @@ def test_phase_follows_the_termination(termination, expected):
     assert algorithm._repair_now() == expected
 
 
-def test_the_switch_comes_at_the_share():
+@pytest.mark.parametrize("termination", [("n_eval", 1000), ("n_gen", 50)])
+def test_the_switch_comes_at_the_share(termination):
     algorithm = AMOABC(n_sources=10, reflect_until=0.5)
-    algorithm.setup(get_problem("zdt1", n_var=5), termination=("n_eval", 1000), seed=1)
+    algorithm.setup(get_problem("zdt1", n_var=5), termination=termination, seed=1)
     seen = []
     while algorithm.has_next():
-        seen.append((algorithm.evaluator.n_eval, algorithm._repair_now()))
+        spent = algorithm.evaluator.n_eval if termination[0] == "n_eval" else algorithm.n_gen
+        seen.append((spent, algorithm._repair_now()))
         algorithm.next()
-    assert all((r == "reflect") == (n < 500) for n, r in seen)
+    # the generations count from 1 (the initial sample): the first 25 of 50 reflect
+    half = 500 if termination[0] == "n_eval" else 26
+    assert all((r == "reflect") == (n < half) for n, r in seen[1:])
     assert {r for _, r in seen} == {"reflect", "clip"}
 
 
