@@ -74,6 +74,7 @@ VARIANTS = {
     "twobatches": {"one_batch": False},
     # the repair of coordinates that leave the bounds
     "reflect": {"repair": "reflect"},
+    "reflect05": {"reflect_until": 0.05},
     "reflect10": {"reflect_until": 0.1},
     "reflect15": {"reflect_until": 0.15},
     "reflect20": {"reflect_until": 0.2},
