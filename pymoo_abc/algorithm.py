@@ -326,8 +326,8 @@ class AMOABC(Algorithm):
         generation limit; without either, never) a coordinate that leaves the bounds is
         mirrored at the bound (``"reflect"``) instead of repaired by ``repair``. Clipping puts
         coordinates exactly on the bounds, where a young colony can settle into a corner that
-        only a move of all of them together leaves (WFG6 and WFG9: every distance variable on
-        a bound); after the first share, clipping reaches the optima that lie on a bound.
+        only a move of many of them together leaves (WFG6: every distance variable on a bound;
+        WFG9: half of them); after the first share, clipping reaches the optima on a bound.
         Default 0 (off): at 0.2 it raised WFG6, WFG9, MW2 and OSY, and lost the paper's
         ``case1`` and, slightly, ZDT1 and ZDT3 (:ref:`measured <defaults-reflect-until>`).
     n_initial : int, optional

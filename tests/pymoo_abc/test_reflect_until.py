@@ -34,7 +34,7 @@ def test_moves_are_mirrored_then_clipped():
 
 def test_zero_clips_from_the_start():
     shares = on_bounds_by_phase(get_problem("zdt1", n_var=10), 1500, reflect_until=0.0)
-    assert np.isnan(shares["reflect"]) and shares["clip"] > 0.2  # measured 0.73 at 3,000
+    assert np.isnan(shares["reflect"]) and shares["clip"] > 0.2  # measured 0.56
 
 
 @pytest.mark.parametrize(
@@ -74,6 +74,16 @@ def test_the_corner_of_wfg6_is_avoided():
 
     assert corner_share(reflect_until=0.0) > 0.9
     assert corner_share(reflect_until=0.2) < 0.1
+
+
+def test_the_phase_changes_nothing_but_the_repair():
+    # with repair="reflect" the early phase mirrors as the rest of the run does: the same run
+    problem = get_problem("zdt1", n_var=10)
+    runs = [
+        minimize(problem, AMOABC(repair="reflect", **kw), ("n_eval", 1500), seed=3).F
+        for kw in ({}, {"reflect_until": 0.5})
+    ]
+    np.testing.assert_array_equal(*runs)
 
 
 @pytest.mark.parametrize("value", [-0.1, 1.5, float("nan"), "half"])
