@@ -15,13 +15,20 @@ two-sided Wilcoxon rank-sum test against the baseline (``+``/``-`` significantly
 
 from __future__ import annotations
 
-import argparse
-import statistics
-from concurrent.futures import ProcessPoolExecutor
+import os
 
-from pymoo_abc.cli.parser import int_between
-from pymoo_abc.cli.registry import known_problems
-from pymoo_abc.mutation import COARSE_MUTATION, FINE_MUTATION
+# one BLAS thread per worker, set before numpy loads (the workers are forked from this process):
+# two workers with threaded BLAS on two cores ran the path problems about five times slower
+for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_name, "1")
+
+import argparse  # noqa: E402
+import statistics  # noqa: E402
+from concurrent.futures import ProcessPoolExecutor  # noqa: E402
+
+from pymoo_abc.cli.parser import int_between  # noqa: E402
+from pymoo_abc.cli.registry import known_problems  # noqa: E402
+from pymoo_abc.mutation import COARSE_MUTATION, FINE_MUTATION  # noqa: E402
 
 #: argparse type of the counts: an integer >= 1
 POSITIVE = int_between(1)

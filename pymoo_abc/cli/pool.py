@@ -8,12 +8,18 @@ run, which is reported by name; the other runs go on.
 
 Workers ignore ``SIGINT``: Ctrl-C is the parent's alone, which then kills the running workers
 (they hold no files; only the parent writes) and re-raises ``KeyboardInterrupt``.
+
+Workers run their BLAS (numpy's OpenBLAS) and OpenMP single-threaded (:data:`THREAD_LIMITS`,
+unless the caller's environment sets them): each worker is one run on one core, and two
+workers whose BLAS threads each wanted both cores ran a ``warehouse_cross50`` run in 214 s
+instead of 39 s (alone, one thread or two took the same 42 s).
 """
 
 from __future__ import annotations
 
 import contextlib
 import multiprocessing as mp
+import os
 import signal
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator
@@ -21,6 +27,28 @@ from multiprocessing.connection import wait
 
 #: Modules imported once in the fork server, so that forking a worker costs no imports.
 PRELOAD = ["pymoo_abc.cli.bench"]
+
+#: Thread counts set to 1 in the environment the workers (and the fork server) start with,
+#: where the caller has not set them.
+THREAD_LIMITS = (
+    "OPENBLAS_NUM_THREADS",
+    "OMP_NUM_THREADS",
+    "MKL_NUM_THREADS",
+    "VECLIB_MAXIMUM_THREADS",
+)
+
+
+@contextlib.contextmanager
+def _one_thread_each() -> Iterator[None]:
+    """Set the unset :data:`THREAD_LIMITS` to 1 for the processes started inside, then unset."""
+    added = [name for name in THREAD_LIMITS if name not in os.environ]
+    for name in added:
+        os.environ[name] = "1"
+    try:
+        yield
+    finally:
+        for name in added:
+            os.environ.pop(name, None)
 
 
 def _context():
@@ -35,10 +63,12 @@ def _context():
     try:
         previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
     except ValueError:  # not the main thread: leave the disposition alone
-        forkserver.ensure_running()
+        with _one_thread_each():
+            forkserver.ensure_running()
         return ctx
     try:
-        forkserver.ensure_running()
+        with _one_thread_each():
+            forkserver.ensure_running()
     finally:
         signal.signal(signal.SIGINT, previous)
     return ctx
@@ -94,7 +124,8 @@ def run_local(
                 recv, send = ctx.Pipe(duplex=False)
                 proc = ctx.Process(target=_child, args=(fn, task, send), daemon=True)
                 running[recv] = (proc, task)  # before start: an interrupt must find it
-                proc.start()
+                with _one_thread_each():  # for "spawn"; forked workers have the server's
+                    proc.start()
                 send.close()
             sentinels = {proc.sentinel: conn for conn, (proc, _) in running.items()}
             for ready in wait([*running, *sentinels]):

@@ -291,6 +291,32 @@ def test_pool_reports_the_run_whose_worker_died():
     assert "killed by SIGKILL" in lost[tasks[2]]
 
 
+def test_pool_workers_run_blas_single_threaded():
+    import os
+
+    from pymoo_abc.cli.pool import THREAD_LIMITS, run_local
+
+    before = {name: os.environ.get(name) for name in THREAD_LIMITS}
+    tasks = [f"__import__('os').environ.get({name!r})" for name in THREAD_LIMITS]
+    got = list(run_local(tasks, 2, eval, lambda task, text: text))
+    assert sorted(got) == sorted(before[n] or "1" for n in THREAD_LIMITS)
+    assert {name: os.environ.get(name) for name in THREAD_LIMITS} == before  # parent untouched
+
+
+def test_thread_limits_keep_what_the_caller_set(monkeypatch):
+    import os
+
+    from pymoo_abc.cli.pool import _one_thread_each
+
+    monkeypatch.setenv("OMP_NUM_THREADS", "3")
+    monkeypatch.delenv("OPENBLAS_NUM_THREADS", raising=False)
+    with _one_thread_each():
+        assert os.environ["OMP_NUM_THREADS"] == "3"
+        assert os.environ["OPENBLAS_NUM_THREADS"] == "1"
+    assert os.environ["OMP_NUM_THREADS"] == "3"
+    assert "OPENBLAS_NUM_THREADS" not in os.environ
+
+
 # --- issue 11 ------------------------------------------------------------------------------
 
 
