@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 from collections import OrderedDict
-from collections.abc import Callable, Hashable
+from collections.abc import Callable, Hashable, Iterable
 
 from .plan import Plan
 
-__all__ = ["PLANS_KEPT", "cached_plan", "clear_plans"]
+__all__ = ["PLANS_KEPT", "cached_plan", "clear_plans", "store_plans"]
 
 #: Plans kept, least recently used dropped first.
 PLANS_KEPT = 8
@@ -43,3 +43,13 @@ def cached_plan(key: Hashable, make: Callable[[], Plan]) -> Plan:
 def clear_plans() -> None:
     """Forget every stored plan."""
     _PLANS.clear()
+
+
+def store_plans(entries: Iterable[tuple[Hashable, Plan]]) -> None:
+    """Keep plans made elsewhere (another process) under their keys, as :func:`cached_plan` does.
+
+    The entries come from :meth:`problems.PrioritizedSampling.plan_entries`; a key already
+    stored keeps its plan.
+    """
+    for key, plan in entries:
+        cached_plan(key, lambda plan=plan: plan)

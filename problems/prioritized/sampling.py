@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Hashable, Sequence
 from typing import Any
 
 import numpy as np
@@ -137,9 +137,8 @@ class PrioritizedSampling(Sampling):
         arena, n_wp = problem.arena, int(problem.n_waypoints)
         timing = getattr(problem, "timing", "none")
         max_wait = getattr(problem, "max_wait", None)
-        key = (arena, n_wp, timing, max_wait, self.order, self.max_restarts, cost, self.lanes)
         return cached_plan(
-            key,
+            self._key(problem, cost),
             lambda: prioritized_plan(
                 arena,
                 n_wp,
@@ -151,6 +150,27 @@ class PrioritizedSampling(Sampling):
                 lanes=self.lanes,
             ),
         )
+
+    def _key(self, problem: Any, cost: float) -> Hashable:
+        """The cache key of the plan of ``problem`` at detour cost ``cost``."""
+        timing = getattr(problem, "timing", "none")
+        max_wait = getattr(problem, "max_wait", None)
+        return (
+            problem.arena, int(problem.n_waypoints), timing, max_wait, self.order,
+            self.max_restarts, cost, self.lanes,
+        )  # fmt: skip
+
+    def plan_entries(self, problem: Any) -> list[tuple[Hashable, Plan]]:
+        """Every plan sampling ``problem`` needs (the plan, its trade-offs), with its cache key.
+
+        Planned here if not cached. :func:`~problems.prioritized.cache.store_plans` puts them
+        into another process's cache, so that a benchmark plans each problem once, not once
+        per run.
+        """
+        costs = [self.detour_cost]
+        if getattr(problem, "timing", "none") != "none":
+            costs += list(self.trade_offs)
+        return [(self._key(problem, c), self.plan(problem, c)) for c in dict.fromkeys(costs)]
 
     def trade_off_plans(self, problem: Any) -> list[Plan]:
         """Collision-free plans at the ``trade_offs`` detour costs that differ from the plan.

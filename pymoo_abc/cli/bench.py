@@ -302,17 +302,38 @@ def run_bench(options: BenchOptions, stream=None) -> int:
                     client.close()
 
 
+def _prioritized_plans(source: str, sampling: str) -> list:
+    """The prioritized plans an arena's runs start from, made once here (else ``[]``).
+
+    Every run would plan them again in its own process (on ``warehouse_cross50`` 30 s of a
+    43 s run); planned here, they travel with the tasks (:attr:`Task.plans`).
+    """
+    from .registry import get_problem_spec
+
+    try:
+        spec = get_problem_spec(source, sampling=sampling)
+        smp = spec.sampling()
+        if not hasattr(smp, "plan_entries"):
+            return []
+        return smp.plan_entries(spec.build())
+    except Exception:  # noqa: BLE001 - the runs then plan for themselves and report the error
+        return []
+
+
 def _plan(pspecs, aspecs, seeds, n_eval, refs, done, sampling, checkpoints) -> list[Task]:
     tasks = []
     for ps in pspecs:
         # an absolute path: workers may run in another directory
         source = os.path.abspath(ps.source) if is_arena_file(ps.source) else ps.source
+        plans = None
         for a in aspecs:
             for seed in range(1, seeds + 1):
                 if (ps.name, a.name, seed) in done:
                     continue
+                if plans is None:
+                    plans = _prioritized_plans(source, sampling)
                 task = Task(source, a.name, seed, n_eval, refs[ps.name]["ref_point"])
-                task.name, task.sampling = ps.name, sampling
+                task.name, task.sampling, task.plans = ps.name, sampling, plans
                 task.hv_scale = hv_scale(refs[ps.name])
                 if checkpoints is not None:
                     task.checkpoints = checkpoints

@@ -49,6 +49,10 @@ class Task:
     options : dict
         Keyword arguments for the algorithm, overriding the registry's defaults; a
         ``"sampling"`` entry (a pymoo ``Sampling``) replaces ``sampling``'s.
+    plans : list
+        Prioritized plans made by the caller, ``(key, plan)`` pairs of
+        :meth:`problems.PrioritizedSampling.plan_entries`, stored in this process's plan
+        cache before the run (empty: the run plans for itself).
     """
 
     problem: str
@@ -64,6 +68,7 @@ class Task:
     n_gen: int | None = None
     options: dict = field(default_factory=dict)
     hv_scale: float = 1.0
+    plans: list = field(default_factory=list)
 
     @property
     def label(self) -> str:
@@ -159,6 +164,10 @@ def build(task: Task):
     penalised = aspec.penalty and problem.has_constraints()
     seen = PenaltyOnAllObjectives(problem, penalty=PENALTY) if penalised else problem
     options = dict(task.options)
+    if task.plans:
+        from problems.prioritized.cache import store_plans
+
+        store_plans(task.plans)
     sampling = options.pop("sampling") if "sampling" in options else pspec.sampling()
     algorithm = aspec.build(problem.n_obj, sampling, **options)
     return problem, seen, algorithm, pspec, penalised

@@ -435,3 +435,27 @@ def test_arena_files_are_shipped_to_dask_workers(tmp_path, monkeypatch, straight
         {"straight": {"ref_point": [1, 1]}}, set(), "random", None,
     )  # fmt: skip
     assert tasks[0].problem == str(arena) and tasks[0].key == "straight__nsga2__1"
+
+
+def test_arena_runs_take_the_plans_made_once(monkeypatch):
+    import problems.prioritized.sampling as sampling_module
+    from problems.prioritized import cache
+    from pymoo_abc.cli.registry import get_algorithm_spec, get_problem_spec
+    from pymoo_abc.cli.run import run_task
+
+    specs = [get_problem_spec("case1"), get_problem_spec("zdt1")]
+    refs = {s.name: {"ref_point": [float(v) for v in s.reference_point()[0]]} for s in specs}
+    tasks = bench_mod._plan(
+        specs, [get_algorithm_spec("nsga2")], 2, 200, refs, set(), "prioritized", 0
+    )
+    arena = [t for t in tasks if t.name == "case1"]
+    assert len(arena) == 2 and arena[0].plans and arena[1].plans is arena[0].plans
+    assert all(t.plans == [] for t in tasks if t.name == "zdt1")  # no plan to make
+    planned_here = run_task(arena[0])
+    cache.clear_plans()  # as in a worker process
+    monkeypatch.setattr(sampling_module, "prioritized_plan", lambda *a, **k: 1 / 0)
+    shipped = run_task(arena[0])  # nothing planned: the shipped plans
+    assert shipped.hv == planned_here.hv
+    cache.clear_plans()
+    # a problem that cannot be planned here leaves its runs to plan (and fail) for themselves
+    assert bench_mod._prioritized_plans("no_such_arena", "prioritized") == []

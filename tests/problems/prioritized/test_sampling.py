@@ -140,3 +140,26 @@ def test_bad_sampling_arguments_name_the_parameter(kwargs, name):
 def test_unknown_sampling_keyword_raises():
     with pytest.raises(TypeError):
         PrioritizedSampling(colour="red")
+
+
+def test_plan_entries_sample_another_process_without_planning(timed_problem, monkeypatch):
+    import pickle
+
+    from problems.prioritized import cache
+
+    sampling = PrioritizedSampling()
+    a = sampling.do(timed_problem, 20, random_state=np.random.default_rng(4)).get("X")
+    entries = pickle.loads(pickle.dumps(sampling.plan_entries(timed_problem)))  # as shipped
+    assert len(entries) == 1 + len(sampling.trade_offs)
+    cache.clear_plans()  # another process: nothing cached
+    monkeypatch.setattr(sampling_module, "prioritized_plan", lambda *a, **k: 1 / 0)
+    cache.store_plans(entries)
+    b = PrioritizedSampling().do(timed_problem, 20, random_state=np.random.default_rng(4)).get("X")
+    assert np.array_equal(a, b)  # the same population, and nothing planned
+    cache.clear_plans()
+
+
+def test_plan_entries_of_an_untimed_problem_are_the_plan_alone(crossing):
+    problem = MultiRobotPathProblem(crossing, 4, ("length", "smoothness"))
+    entries = PrioritizedSampling().plan_entries(problem)
+    assert len(entries) == 1 and entries[0][1] is PrioritizedSampling().plan(problem)
