@@ -708,19 +708,16 @@ class AMOABC(Algorithm):
         return level(self.eps0, self.evaluator.n_eval, until) if self.eps0 > 0 else 0.0
 
     def _progress(self) -> float:
-        """Share of the run spent: of the evaluation budget, else of the cycles (else 0)."""
+        """Share of the run spent: of the evaluation budget, else of the cycles (else inf)."""
         if math.isfinite(self._max_evals):
             return self.evaluator.n_eval / max(self._max_evals, 1.0)
         if math.isfinite(self._max_gen):
             return ((self.n_iter or 1) - 1) / max(self._max_gen, 1.0)
-        return 0.0
+        return math.inf  # no limit: no first share
 
     def _repair_now(self) -> str:
         """``"reflect"`` over the first ``reflect_until`` of a limited run, else ``repair``."""
-        limited = math.isfinite(self._max_evals) or math.isfinite(self._max_gen)
-        if limited and self._progress() < self.reflect_until:
-            return "reflect"
-        return self.repair
+        return "reflect" if self._progress() < self.reflect_until else self.repair
 
     def _remaining(self) -> float:
         return self._max_evals - self.evaluator.n_eval

@@ -60,17 +60,16 @@ def _context():
     # imports PRELOAD must not print its traceback; its workers inherit the SIG_IGN too.
     from multiprocessing import forkserver
 
-    try:
-        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
-    except ValueError:  # not the main thread: leave the disposition alone
-        with _one_thread_each():
+    with _one_thread_each():
+        try:
+            previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+        except ValueError:  # not the main thread: leave the disposition alone
             forkserver.ensure_running()
-        return ctx
-    try:
-        with _one_thread_each():
+            return ctx
+        try:
             forkserver.ensure_running()
-    finally:
-        signal.signal(signal.SIGINT, previous)
+        finally:
+            signal.signal(signal.SIGINT, previous)
     return ctx
 
 
