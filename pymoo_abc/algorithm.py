@@ -108,6 +108,7 @@ from pymoo_abc.archive import CROWDING_LABELS, ParetoArchive, empty_front
 from pymoo_abc.boundary import crossing_points, crossing_rows, located_rows
 from pymoo_abc.budget import max_evaluations, max_generations
 from pymoo_abc.credit import OperatorCredit, credit_of
+from pymoo_abc.crossover import CrossoverShare, auto_crossover, partner_crossover
 from pymoo_abc.diversity import guide_probabilities, isolation, unheld_picks
 from pymoo_abc.epsilon import initial_level, level, relax
 from pymoo_abc.fitness import pareto_fitness, roulette, weighted_fitness
@@ -373,6 +374,17 @@ class AMOABC(Algorithm):
         measurement). Default ``"auto"`` (``vanish_rate_``): 1 beyond 300 variables, where
         always recombining won the warehouses, ``"adaptive"`` up to 300, where it raised ZDT4
         from 0.13 to 0.66 and lost nothing significantly (:ref:`measured <defaults-min-step>`).
+    partner_crossover : float, "adaptive" or "auto"
+        Share of the moves' candidates that then take one contiguous run of variables from
+        the move's partner source (a two-point crossover, :mod:`pymoo_abc.crossover`), so that
+        blocks of variables that different sources found can meet in one candidate; none while
+        nothing feasible is archived. ``"adaptive"``: the share starts at 0.2 and follows the
+        crossed candidates' excess archive entries over the others', within ``[0.05, 0.5]``;
+        ``crossover_share`` holds it. 0: off, draw for draw the algorithm without it. Default
+        ``"auto"``: ``"adaptive"`` up to 300 variables, 0 beyond, where the four warehouses
+        gained nothing. Off on problems of one variable. On seeds 12-30 it raised WFG1 and WFG4
+        in 19 of 19 seeds and changed ZDT1, ZDT3, DTLZ2 and ``case1`` by no significant amount
+        (:ref:`measured <defaults-partner-crossover>`).
     waggle : bool
         The paper's waggle-dance memory (Section 5, "keep this direction as long as the
         fitness increased"): a source whose last move succeeded makes its next move (employed
@@ -440,6 +452,7 @@ class AMOABC(Algorithm):
         guide_crossover: float = 0.8,
         vanish_mutation: Mutation | None = FINE_MUTATION,
         vanish_rate: float | str = "auto",
+        partner_crossover: float | str = "auto",
         waggle: bool = False,
         epsilon_until: float = 0.0,
         boundary_search: float = 1.0,
@@ -490,6 +503,9 @@ class AMOABC(Algorithm):
             "vanish_rate", vanish_rate, ("adaptive", "auto")
         )
         self.vanish_rate_: float | str = self.vanish_rate
+        self.partner_crossover = _check_rate_or_labels(
+            "partner_crossover", partner_crossover, ("adaptive", "auto")
+        )
         self.waggle = check_bool("waggle", waggle)
         self.epsilon_until = check_number("epsilon_until", epsilon_until, 0, 1)
         self.boundary_search = check_number("boundary_search", boundary_search, 0, 1)
@@ -517,6 +533,9 @@ class AMOABC(Algorithm):
         # vanish_rate="adaptive": the measurement, and the last batch's (vanishing rows, arms)
         self.vanish_credit: OperatorCredit | None = None
         self._vanish: tuple[np.ndarray, np.ndarray] | None = None
+        # partner_crossover: its share, and which candidates of the last batch were crossed
+        self.crossover_share: CrossoverShare | None = None
+        self._crossed: np.ndarray | None = None
 
     # ------------------------------------------------------------------ hooks
 
@@ -537,6 +556,12 @@ class AMOABC(Algorithm):
         self.vanish_rate_ = auto_vanish_rate(problem.n_var) if rate == "auto" else rate
         self.vanish_credit = OperatorCredit() if self.vanish_rate_ == "adaptive" else None
         self._vanish = None
+        rate = self.partner_crossover
+        rate = auto_crossover(problem.n_var) if rate == "auto" else rate
+        # with one variable a crossed candidate would be the partner itself
+        on = rate != 0 and problem.n_var > 1
+        self.crossover_share = CrossoverShare(rate) if on else None
+        self._crossed = None
         self._crossings = []
         on = self.boundary_search > 0 and problem.n_ieq_constr > 0
         self.boundary_credit = OperatorCredit() if on else None
@@ -599,6 +624,7 @@ class AMOABC(Algorithm):
         parents = parents[: int(max(min(self._remaining(), len(parents)), 0))]
         self._parents = parents
         self._vanish = None
+        self._crossed = None
         if self.phase == BOUNDARY:
             X = X[: len(parents)]
         elif self.phase == SCOUT:
@@ -628,6 +654,9 @@ class AMOABC(Algorithm):
             else:
                 if self._vanish is not None:
                     self._credit(F_all, CV)
+                if self._crossed is not None:
+                    credit = credit_of(self.pareto_archive, F_all, CV, self._CV[self._parents])
+                    self.crossover_share.update(self._crossed, credit)
                 if self.boundary_credit is not None:
                     self._boundary_pairs(X, F, F_all, CV, G)
                 self._greedy(self._parents, infills, X, F, CV)
@@ -657,6 +686,8 @@ class AMOABC(Algorithm):
         self._guide_p = None
         if self.vanish_credit is not None:
             self.vanish_credit.decay()
+        if self.crossover_share is not None:
+            self.crossover_share.decay()
         if self.boundary_credit is not None:
             self.boundary_credit.decay()
         if self.reseed_after is not None and self.weights is None:
@@ -833,8 +864,21 @@ class AMOABC(Algorithm):
             # solution, and recombining with it would gather the colony onto it
             mate = guide if self.pareto_archive.feasible else partner
             V = self._recombine_vanishing(V, X, mate)
+        if self.crossover_share is not None and self.pareto_archive.feasible:
+            V = self._cross(V, partner)
         if self.mutation:
             V = self._mutate(V, parents)
+        return V
+
+    def _cross(self, V: np.ndarray, partner: np.ndarray) -> np.ndarray:
+        """Cross a ``crossover_share`` of the rows of ``V`` with their partners (``_crossed``)."""
+        rng = self.random_state
+        self._crossed = self.crossover_share.choose(len(V), rng)
+        rows = np.flatnonzero(self._crossed)
+        if len(rows) == 0:
+            return V
+        V = V.copy()
+        V[rows] = partner_crossover(V[rows], partner[rows], rng)
         return V
 
     def _mutate(self, V: np.ndarray, parents: np.ndarray) -> np.ndarray:

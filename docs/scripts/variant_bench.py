@@ -8,9 +8,11 @@ A maintenance script: from the repository root, run
 :data:`VARIANTS`, ``--baseline`` the one the others are tested against, default ``none``).
 Every run is judged as ``pymoo-abc bench`` judges it: the normalised HV on suite problems, the
 raw HV against the bench's reference point on arenas, which start from their prioritized plan.
-It prints one line per problem: the median HV of the baseline, then of each variant with the
-two-sided Wilcoxon rank-sum test against the baseline (``+``/``-`` significantly higher/lower at
-5 %, ``=`` not).
+Every variant runs with ``partner_crossover=0`` unless it names it (:data:`BEFORE_CROSSOVER`:
+the variants were measured before it), so ``default`` is the default before it and ``cross``
+the current one. It prints one line per problem: the median HV of the baseline, then of each
+variant with the two-sided Wilcoxon rank-sum test against the baseline (``+``/``-``
+significantly higher/lower at 5 %, ``=`` not).
 """
 
 from __future__ import annotations
@@ -39,7 +41,12 @@ _ALWAYS20 = {"vanish_rate": 1.0, "reseed_after": 20}
 #: the classic scouts also while nothing feasible is archived: the default before it
 _CLASSIC = {"infeasible_limit": None}
 
-#: name -> AMOABC keyword arguments
+#: what every variant runs with unless it names it: the defaults before ``partner_crossover``,
+#: against which all the variants below but the ``cross*`` ones were measured (so "default" is
+#: the default before it, and "cross" the current default)
+BEFORE_CROSSOVER = {"partner_crossover": 0}
+
+#: name -> AMOABC keyword arguments (on top of :data:`BEFORE_CROSSOVER`)
 VARIANTS = {
     "none": {"mutation": None},
     "default": {},
@@ -100,6 +107,13 @@ VARIANTS = {
     "limit5": {**_CLASSIC, "limit": 5},
     "limit9x3": {**_CLASSIC, "limit": 9, "n_scouts": 3},
     "randomrepair": {**_CLASSIC, "repair": "random"},
+    # the partner crossover: "cross" is the current default, "crossadaptive" adapts at every
+    # size, the others are fixed shares
+    "cross": {"partner_crossover": "auto"},
+    "crossadaptive": {"partner_crossover": "adaptive"},
+    "cross10": {"partner_crossover": 0.1},
+    "cross20": {"partner_crossover": 0.2},
+    "cross30": {"partner_crossover": 0.3},
 }
 
 
@@ -115,8 +129,8 @@ def run(job: tuple[str, str, int, int]) -> float:
     scale = 1.0 if bounds is None else float((bounds[1] - bounds[0]).prod())
     ref = [float(v) for v in spec.reference_point()[0]]
     task = Task(
-        problem, "amoabc", seed, n_eval, ref, checkpoints=0, options=VARIANTS[variant],
-        hv_scale=scale,
+        problem, "amoabc", seed, n_eval, ref, checkpoints=0,
+        options={**BEFORE_CROSSOVER, **VARIANTS[variant]}, hv_scale=scale,
     )
     return run_task(task).hv
 

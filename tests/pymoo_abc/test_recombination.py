@@ -19,7 +19,7 @@ def wide_zdt1():
 
 def asks(problem, n_eval=4000, seed=1, **kw):
     """Run by ask/tell; yield (phase, parents' X, archive X, asked X) after each ask."""
-    algo = AMOABC(mutation=None, **kw)
+    algo = AMOABC(mutation=None, partner_crossover=0, **kw)
     algo.setup(problem, termination=("n_eval", n_eval), seed=seed)
     first = True
     while algo.has_next():
@@ -180,7 +180,7 @@ def test_adaptive_recombines_the_drawn_arm_and_credits_every_vanishing_candidate
     recording_mutation,
 ):
     problem, spy = get_problem("zdt4"), recording_mutation()
-    algo = AMOABC(mutation=None, vanish_rate="adaptive", vanish_mutation=spy)
+    algo = AMOABC(mutation=None, partner_crossover=0, vanish_rate="adaptive", vanish_mutation=spy)
     algo.setup(problem, termination=("n_eval", 3000), seed=2)
     checked = 0
     while algo.has_next():
@@ -221,7 +221,7 @@ def test_while_nothing_feasible_is_archived_a_vanishing_move_takes_its_partner(m
     monkeypatch.setattr(module, "recombine", lambda V, mate, rate, rng: (
         mates.append(mate.copy()) or recombine(V, mate, rate, rng)))
     problem = NeverFeasible()
-    algo = AMOABC(mutation=None, vanish_rate=1.0, min_step=0.05)
+    algo = AMOABC(mutation=None, partner_crossover=0, vanish_rate=1.0, min_step=0.05)
     algo.setup(problem, termination=("n_eval", 1500), seed=3)
     checked = 0
     while algo.has_next():

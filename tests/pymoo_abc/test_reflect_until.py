@@ -65,15 +65,17 @@ def test_the_switch_comes_at_the_share(termination):
 
 def test_the_corner_of_wfg6_is_avoided():
     # clipping from the start puts every distance variable of WFG6 on a bound (seed 1), a
-    # corner no separable move leaves; mirroring over the first fifth keeps them inside
+    # corner no move of a few variables leaves; mirroring over the first fifth keeps them inside
     problem = get_problem("wfg6", n_var=24, n_obj=2, k=4)
 
     def corner_share(**kw):
         X = minimize(problem, AMOABC(**kw), ("n_eval", 3000), seed=1).X[:, 4:]
         return ((X == problem.xl[4:]) | (X == problem.xu[4:])).mean()
 
-    assert corner_share(reflect_until=0.0) > 0.9
-    assert corner_share(reflect_until=0.2) < 0.1
+    assert corner_share(reflect_until=0.0, partner_crossover=0) > 0.9  # measured 0.998
+    assert corner_share(reflect_until=0.2, partner_crossover=0) < 0.1  # measured 0
+    # the partner crossover moves a run of variables at once, and leaves the corner too
+    assert corner_share() < 0.1  # measured 0
 
 
 def test_the_phase_changes_nothing_but_the_repair():

@@ -83,7 +83,7 @@ def phases(problem, n_eval=1500, seed=1, **kw):
 
     ``min_step=0``: the moves as made, no vanishing move recombined.
     """
-    algo = AMOABC(waggle=True, min_step=0, **kw)
+    algo = AMOABC(waggle=True, min_step=0, partner_crossover=0, **kw)
     algo.setup(problem, termination=("n_eval", n_eval), seed=seed)
     while algo.has_next():
         init, phase = algo.waggle_sign is None, algo.phase
