@@ -381,7 +381,7 @@ class AMOABC(Algorithm):
         nothing feasible is archived. ``"adaptive"``: the share starts at 0.2 and follows the
         crossed candidates' excess archive entries over the others', within ``[0.05, 0.5]``;
         ``crossover_share`` holds it. 0: off, draw for draw the algorithm without it. Default
-        ``"auto"``: ``"adaptive"`` up to 300 variables, 0 beyond, where the four warehouses
+        ``"auto"``: ``"adaptive"`` up to 100 variables, 0 beyond, where the path instances
         gained nothing. Off on problems of one variable. On seeds 12-30 it raised WFG1 and WFG4
         in 19 of 19 seeds and changed ZDT1, ZDT3, DTLZ2 and ``case1`` by no significant amount
         (:ref:`measured <defaults-partner-crossover>`).

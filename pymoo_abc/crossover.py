@@ -19,7 +19,7 @@ candidates enter the archive no more often than the others, the share falls to
 here, since crossed and plain candidates enter the archive at similar rates. While nothing
 feasible has been archived no candidate is crossed: the restarting scouts and the boundary
 search handle that phase. By default (``"auto"``, :func:`auto_crossover`) the share adapts
-up to 300 variables and there is no crossover beyond. See :ref:`defaults-partner-crossover`
+up to 100 variables and there is no crossover beyond. See :ref:`defaults-partner-crossover`
 for the measurements.
 """
 
@@ -31,7 +31,7 @@ from pymoo_abc.credit import OperatorCredit
 from pymoo_abc.search import segment_mask
 
 #: ``partner_crossover="auto"``: adapt the share up to this many variables, none beyond
-AUTO_CROSSOVER_VARS = 300
+AUTO_CROSSOVER_VARS = 100
 #: share of crossed candidates before anything is measured
 SHARE_START = 0.2
 #: least share, so that the crossover keeps being measured
@@ -41,10 +41,11 @@ SHARE_MAX = 0.5
 
 
 def auto_crossover(n_var: int) -> float | str:
-    """The ``partner_crossover="auto"`` rule: ``"adaptive"`` up to 300 variables, else ``0.0``.
+    """The ``partner_crossover="auto"`` rule: ``"adaptive"`` up to 100 variables, else ``0.0``.
 
-    Beyond 300 variables (the warehouses, whose fronts are one prioritized plan polished) the
-    crossover gained nothing and each of the four warehouses' medians fell a little, none
+    Its gains were measured on the standard suite (at most 30 variables); on the path instances
+    beyond 100 variables (crowded arenas and warehouses, whose fronts are a prioritized plan
+    polished) it gained nothing, and the warehouses' medians all fell a little, none
     significantly; see :ref:`defaults-partner-crossover`.
     """
     n_var = int(n_var)

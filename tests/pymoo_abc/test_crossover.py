@@ -148,16 +148,16 @@ def test_bad_values_name_the_parameter(bad):
         AMOABC(partner_crossover=bad)
 
 
-def test_auto_adapts_up_to_300_variables_and_is_off_beyond():
+def test_auto_adapts_up_to_100_variables_and_is_off_beyond():
     assert auto_crossover(AUTO_CROSSOVER_VARS) == "adaptive"
     assert auto_crossover(AUTO_CROSSOVER_VARS + 1) == 0.0
     with pytest.raises(ValueError, match="n_var"):
         auto_crossover(0)
-    small, large = get_problem("zdt1", n_var=300), get_problem("zdt1", n_var=301)
+    small, large = get_problem("zdt1", n_var=100), get_problem("zdt1", n_var=101)
     assert AMOABC().partner_crossover == "auto"
     assert run(small, 200).algorithm.crossover_share.adaptive
     assert run(large, 200).algorithm.crossover_share is None
-    # beyond 300 variables the default is the algorithm without it, draw for draw
+    # beyond 100 variables the default is the algorithm without it, draw for draw
     np.testing.assert_array_equal(run(large, 400).F, run(large, 400, partner_crossover=0).F)
 
 
