@@ -117,16 +117,16 @@ def test_reproducible_from_the_seed():
 
 
 def test_quality_floor_on_zdt4():
-    # median over seeds 1-9 measured 0.673 (0.21 before vanish_rate="adaptive", 0.00 without
-    # mutation); seeds 1-11: 0.272-0.854
+    # median over seeds 1-9 measured 0.525 with the partner crossover (0.673 before it, 0.21
+    # before vanish_rate="adaptive", 0.00 without mutation); seeds 1-11: 0.322-0.829
     ref = np.full(2, 1.1)
     hv = [HV(ref_point=ref)(final_F("zdt4", n_eval=10000, seed=s)) for s in range(1, 10)]
     assert np.median(hv) > 0.3
 
 
 def test_quality_floor_on_dtlz4():
-    # measured 0.7560-0.7568 over seeds 1-11 (0.731-0.748 before vanish_rate="adaptive",
-    # 0.65-0.74 without mutation)
+    # measured 0.7566-0.7571 over seeds 1-11 (0.7560-0.7568 before the partner crossover,
+    # 0.731-0.748 before vanish_rate="adaptive", 0.65-0.74 without mutation)
     F = final_F(get_problem("dtlz4", n_obj=3), n_eval=10000, seed=1)
     assert HV(ref_point=np.full(3, 1.1))(F) > 0.73
 
