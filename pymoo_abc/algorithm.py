@@ -652,13 +652,16 @@ class AMOABC(Algorithm):
                 self._forget(self._parents)
                 self.n_abandoned = len(infills)
             else:
-                if self._vanish is not None:
-                    self._credit(F_all, CV)
-                if self._crossed is not None:
+                # what each candidate brought to the archive, for every operator measured
+                credited = (self._vanish, self._crossed, self.boundary_credit)
+                if any(c is not None for c in credited):
                     credit = credit_of(self.pareto_archive, F_all, CV, self._CV[self._parents])
+                if self._vanish is not None:
+                    self._credit(credit)
+                if self._crossed is not None:
                     self.crossover_share.update(self._crossed, credit)
                 if self.boundary_credit is not None:
-                    self._boundary_pairs(X, F, F_all, CV, G)
+                    self._boundary_pairs(X, F, F_all, CV, G, credit)
                 self._greedy(self._parents, infills, X, F, CV)
 
         if self._remaining() <= 0:
@@ -971,19 +974,16 @@ class AMOABC(Algorithm):
         if self.waggle_sign is not None:
             self.waggle_sign[idx] = 0.0
 
-    def _credit(self, F: np.ndarray, CV: np.ndarray) -> None:
-        """Credit the vanishing candidates of the last batch to their arm (before greedy)."""
+    def _credit(self, credit: np.ndarray) -> None:
+        """Credit the last batch's vanishing candidates to their arm (``credit``: the batch's)."""
         rows, arm = self._vanish
         if len(rows):
-            cv_parent = self._CV[self._parents[rows]]
-            credit = credit_of(self.pareto_archive, F[rows], CV[rows], cv_parent)
-            self.vanish_credit.update(arm, credit)
+            self.vanish_credit.update(arm, credit[rows])
 
-    def _boundary_pairs(self, X, F, F_all, CV, G) -> None:
+    def _boundary_pairs(self, X, F, F_all, CV, G, credit) -> None:
         """Credit the last batch (arm: boundary or not); keep its boundary crossings' points."""
         parents = self._parents
         arm = np.full(len(F), self.phase == BOUNDARY)
-        credit = credit_of(self.pareto_archive, F_all, CV, self._CV[parents])
         self.boundary_credit.update(arm, credit)
         self._note_signed(G)
         if self.phase == BOUNDARY:  # its own crossings pair again in the next cycle

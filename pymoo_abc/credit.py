@@ -112,10 +112,21 @@ class OperatorCredit:
         sums[1] += credit[arm].sum()
         counts[0] += len(arm) - n1
         counts[1] += n1
-        if counts[0] > 0 and counts[1] > 0:
-            mean0, mean1 = sums[0] / counts[0], sums[1] / counts[1]
-            if mean0 + mean1 > 0:
-                self.p = min(max(float(mean1 / (mean0 + mean1)), P_MIN), 1 - P_MIN)
+        means = self.means()
+        if means is not None:
+            mean0, mean1 = means
+            self.p = min(max(float(mean1 / (mean0 + mean1)), P_MIN), 1 - P_MIN)
+
+    def means(self) -> tuple[float, float] | None:
+        """The arms' mean credits ``(arm 0, arm 1)``, or ``None``.
+
+        ``None`` while an arm has no use yet or both means are 0.
+        """
+        counts = self.count
+        if counts[0] <= 0 or counts[1] <= 0:
+            return None
+        mean0, mean1 = self.credit[0] / counts[0], self.credit[1] / counts[1]
+        return (mean0, mean1) if mean0 + mean1 > 0 else None
 
     def decay(self) -> None:
         """Age the sums by :data:`DECAY` (once per cycle)."""

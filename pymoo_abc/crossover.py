@@ -116,9 +116,9 @@ class CrossoverShare:
         if self.credit is None:
             return
         self.credit.update(crossed, credit)
-        sums, counts = self.credit.credit, self.credit.count
-        if counts[0] > 0 and counts[1] > 0 and sums.sum() > 0:
-            m0, m1 = sums[0] / counts[0], sums[1] / counts[1]
+        means = self.credit.means()
+        if means is not None:
+            m0, m1 = means
             self.p = min(max(float((m1 - m0) / (m1 + m0)), SHARE_MIN), SHARE_MAX)
 
     def decay(self) -> None:

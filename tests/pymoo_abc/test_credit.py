@@ -88,3 +88,15 @@ def test_credit_is_the_violation_removed_while_nothing_feasible_is_archived():
 def test_credit_into_an_empty_archive_is_any_valid_candidate():
     got = credit_of(ParetoArchive(10), np.zeros((2, 2)), np.array([3.0, np.nan]), np.ones(2))
     assert got.tolist() == [1.0, 0.0]
+
+
+def test_means_wait_for_both_arms_and_some_credit():
+    c = OperatorCredit()
+    assert c.means() is None
+    c.update(np.array([False, False]), np.array([1.0, 0.0]))  # arm 1 unused
+    assert c.means() is None
+    c.update(np.array([True]), np.array([0.0]))
+    assert c.means() == (0.5, 0.0)
+    z = OperatorCredit()
+    z.update(np.array([True, False]), np.array([0.0, 0.0]))  # both used, nothing earned
+    assert z.means() is None and z.p == 0.5
