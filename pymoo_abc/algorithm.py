@@ -49,7 +49,10 @@ differences between sources, shrink with the colony's spread (on a local front, 
 constraint violation, a fine-tuned plan). Its candidates are therefore also mutated by
 ``mutation`` (:mod:`pymoo_abc.mutation`: pymoo's polynomial mutation, fine or coarse, by
 default), whose steps are scaled by the bounds instead and so do not vanish; the mutated
-candidate is judged like any other.
+candidate is judged like any other. A share ``hop_rate`` of them *hops* instead
+(:mod:`pymoo_abc.hop`): the source with one variable moved by the length of one of the
+colony's recent successful large steps, which on a regularly spaced multimodal function is
+the spacing of its basins (not the paper's).
 
 A move *vanishes* when it changed no variable by ``min_step`` of its range (2 %): its
 candidate may then be recombined with its guide (while nothing feasible is archived, with its
@@ -112,6 +115,7 @@ from pymoo_abc.crossover import CrossoverShare, auto_crossover, partner_crossove
 from pymoo_abc.diversity import guide_probabilities, isolation, unheld_picks
 from pymoo_abc.epsilon import initial_level, level, relax
 from pymoo_abc.fitness import pareto_fitness, roulette, weighted_fitness
+from pymoo_abc.hop import StepMemory, auto_hop_rate, hop, relative_steps
 from pymoo_abc.mutation import (
     DEFAULT_MUTATIONS,
     FINE_MUTATION,
@@ -385,6 +389,20 @@ class AMOABC(Algorithm):
         gained nothing. Off on problems of one variable. On seeds 12-30 it raised WFG1 and WFG4
         in 19 of 19 seeds and changed ZDT1, ZDT3, DTLZ2 and ``case1`` by no significant amount
         (:ref:`measured <defaults-partner-crossover>`).
+    hop_rate : float or "auto"
+        Share of the stuck sources' candidates (``mutate_after``) that *hop* instead of being
+        mutated (:mod:`pymoo_abc.hop`): the source with one variable moved up or down by the
+        length of a recent successful step (a share of its range of at least ``min_step``, one
+        of the last 50, from the last 10 cycles); none while there is no such step, and none
+        with ``mutation=None``. A step between two basins of a regularly spaced multimodal
+        function, replayed from a basin bottom, lands on the next bottom where a mutation
+        lands on its wall. ``n_hop`` counts the hops, ``step_memory`` holds the lengths. 0:
+        off, draw for draw the algorithm without it. Default ``"auto"``: 0.25 up to 100
+        variables, 0 beyond. On seeds 1-11 it raised ZDT4 from 0.525 to 0.858, DTLZ1 from
+        0.035 to 1.080 and DTLZ3 from 0 to 0.456 (higher in 9-11 of 11 seeds each) and lowered
+        nothing significantly; on seeds 1-30 it lowered WFG1 (0.2679 to 0.2645) and WFG4
+        (0.4057 to 0.4040) and left ZDT1 and DTLZ2 as they were
+        (:ref:`measured <defaults-hop>`).
     waggle : bool
         The paper's waggle-dance memory (Section 5, "keep this direction as long as the
         fitness increased"): a source whose last move succeeded makes its next move (employed
@@ -453,6 +471,7 @@ class AMOABC(Algorithm):
         vanish_mutation: Mutation | None = FINE_MUTATION,
         vanish_rate: float | str = "auto",
         partner_crossover: float | str = "auto",
+        hop_rate: float | str = "auto",
         waggle: bool = False,
         epsilon_until: float = 0.0,
         boundary_search: float = 1.0,
@@ -506,6 +525,7 @@ class AMOABC(Algorithm):
         self.partner_crossover = _check_rate_or_labels(
             "partner_crossover", partner_crossover, ("adaptive", "auto")
         )
+        self.hop_rate = _check_rate_or_labels("hop_rate", hop_rate)
         self.waggle = check_bool("waggle", waggle)
         self.epsilon_until = check_number("epsilon_until", epsilon_until, 0, 1)
         self.boundary_search = check_number("boundary_search", boundary_search, 0, 1)
@@ -563,6 +583,10 @@ class AMOABC(Algorithm):
         self.crossover_share = CrossoverShare(rate) if on else None
         self._crossed = None
         self._crossings = []
+        rate = self.hop_rate
+        self.hop_rate_ = auto_hop_rate(problem.n_var) if rate == "auto" else rate
+        self.step_memory = StepMemory() if self.hop_rate_ > 0 else None
+        self.n_hop = 0
         on = self.boundary_search > 0 and problem.n_ieq_constr > 0
         self.boundary_credit = OperatorCredit() if on else None
         self.n_boundary = 0
@@ -887,13 +911,26 @@ class AMOABC(Algorithm):
     def _mutate(self, V: np.ndarray, parents: np.ndarray) -> np.ndarray:
         """Mutate the rows of ``V`` whose source has failed ``mutate_after`` times in a row.
 
-        Draws no random number while no source is stuck.
+        While the step memory holds a usable length, a ``hop_rate_`` share of them hop from
+        their source instead (:func:`~pymoo_abc.hop.hop`). Draws no random number while no
+        source is stuck, and none for the hops while the memory has nothing usable.
         """
         rows = np.flatnonzero(self.trials[parents] >= self.mutate_after)
         if len(rows) == 0:
             return V
         V = V.copy()
-        V[rows] = mutate_rows(self.mutation, self.problem, V[rows], self.random_state)
+        rng = self.random_state
+        if self.step_memory is not None:
+            lengths = self.step_memory.recent(self.n_iter)
+            if len(lengths):
+                hopping = rng.random(len(rows)) < self.hop_rate_
+                hops, rows = rows[hopping], rows[~hopping]
+                if len(hops):
+                    V[hops] = hop(self._X[parents[hops]], lengths, self.xl, self.xu, rng)
+                    self.n_hop += len(hops)
+                if len(rows) == 0:
+                    return V
+        V[rows] = mutate_rows(self.mutation, self.problem, V[rows], rng)
         return V
 
     def _recombine_vanishing(self, V: np.ndarray, X: np.ndarray, guide: np.ndarray) -> np.ndarray:
@@ -1061,6 +1098,9 @@ class AMOABC(Algorithm):
         )
         if self.waggle_sign is not None:
             self._remember(parents, take, X[rows])
+        if self.step_memory is not None and take.any():
+            steps = relative_steps(self._X[parents[take]], X[rows[take]], self.xl, self.xu)
+            self.step_memory.record(steps, self.n_iter, self.min_step)
         self._replace(parents[take], rows[take], off, X, F, CV)
         np.add.at(self.trials, parents[~take], 1)
         self.trials[parents[take]] = 0

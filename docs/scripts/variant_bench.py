@@ -8,9 +8,10 @@ A maintenance script: from the repository root, run
 :data:`VARIANTS`, ``--baseline`` the one the others are tested against, default ``none``).
 Every run is judged as ``pymoo-abc bench`` judges it: the normalised HV on suite problems, the
 raw HV against the bench's reference point on arenas, which start from their prioritized plan.
-Every variant runs with ``partner_crossover=0`` unless it names it (:data:`BEFORE_CROSSOVER`:
-the variants were measured before it), so ``default`` is the default before it and ``cross``
-the current one. It prints one line per problem: the median HV of the baseline, then of each
+Every variant runs with ``partner_crossover=0`` and ``hop_rate=0`` unless it names them
+(:data:`BEFORE_CROSSOVER`: the variants were measured before them), so ``default`` is the
+default before both, ``cross`` the default before the hops and ``hop`` the current one. It
+prints one line per problem: the median HV of the baseline, then of each
 variant with the two-sided Wilcoxon rank-sum test against the baseline (``+``/``-``
 significantly higher/lower at 5 %, ``=`` not).
 """
@@ -41,10 +42,11 @@ _ALWAYS20 = {"vanish_rate": 1.0, "reseed_after": 20}
 #: the classic scouts also while nothing feasible is archived: the default before it
 _CLASSIC = {"infeasible_limit": None}
 
-#: what every variant runs with unless it names it: the defaults before ``partner_crossover``,
-#: against which all the variants below but the ``cross*`` ones were measured (so "default" is
-#: the default before it, and "cross" the current default)
-BEFORE_CROSSOVER = {"partner_crossover": 0}
+#: what every variant runs with unless it names it: the defaults before ``partner_crossover``
+#: and ``hop_rate``, against which all the variants below but the ``cross*`` and ``hop*`` ones
+#: were measured (so "default" is the default before both, "cross" the default before the
+#: hops, and "hop" the current default)
+BEFORE_CROSSOVER = {"partner_crossover": 0, "hop_rate": 0}
 
 #: name -> AMOABC keyword arguments (on top of :data:`BEFORE_CROSSOVER`)
 VARIANTS = {
@@ -114,6 +116,9 @@ VARIANTS = {
     "cross10": {"partner_crossover": 0.1},
     "cross20": {"partner_crossover": 0.2},
     "cross30": {"partner_crossover": 0.3},
+    # the hops of stuck sources (against "cross"): "hop" is the current default
+    "hop": {"partner_crossover": "auto", "hop_rate": "auto"},
+    "hop125": {"partner_crossover": "auto", "hop_rate": 0.125},
 }
 
 

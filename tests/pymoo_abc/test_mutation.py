@@ -62,8 +62,11 @@ def test_mutate_after_must_be_a_non_negative_integer(value):
 
 
 def asks(problem, mutation, n_eval=2000, seed=1, **kw):
-    """Run by ask/tell; yield (phase, the parents' trial counters, asked X) after each ask."""
-    algo = AMOABC(mutation=mutation, **kw)
+    """Run by ask/tell; yield (phase, the parents' trial counters, asked X) after each ask.
+
+    Without hops unless ``hop_rate`` is given: they take some of the stuck rows.
+    """
+    algo = AMOABC(mutation=mutation, **{"hop_rate": 0, **kw})
     algo.setup(problem, termination=("n_eval", n_eval), seed=seed)
     first = True
     while algo.has_next():
@@ -117,15 +120,17 @@ def test_reproducible_from_the_seed():
 
 
 def test_quality_floor_on_zdt4():
-    # median over seeds 1-9 measured 0.525 with the partner crossover (0.673 before it, 0.21
-    # before vanish_rate="adaptive", 0.00 without mutation); seeds 1-11: 0.322-0.829
+    # median over seeds 1-9 measured 0.858 with the hops (0.525 before them with the partner
+    # crossover, 0.673 before it, 0.21 before vanish_rate="adaptive", 0.00 without mutation);
+    # seeds 1-11: 0.824-0.869 (0.322-0.829 before the hops)
     ref = np.full(2, 1.1)
     hv = [HV(ref_point=ref)(final_F("zdt4", n_eval=10000, seed=s)) for s in range(1, 10)]
-    assert np.median(hv) > 0.3
+    assert np.median(hv) > 0.6
 
 
 def test_quality_floor_on_dtlz4():
-    # measured 0.7566-0.7571 over seeds 1-11 (0.7560-0.7568 before the partner crossover,
+    # measured 0.7566-0.7572 over seeds 1-11 with the hops (0.7566-0.7571 before them,
+    # 0.7560-0.7568 before the partner crossover,
     # 0.731-0.748 before vanish_rate="adaptive", 0.65-0.74 without mutation)
     F = final_F(get_problem("dtlz4", n_obj=3), n_eval=10000, seed=1)
     assert HV(ref_point=np.full(3, 1.1))(F) > 0.73

@@ -101,7 +101,8 @@ def test_bad_values_name_the_parameter(kw, match):
 
 def test_rate_0_or_min_step_0_is_the_algorithm_without_it_draw_for_draw():
     def F(**kw):
-        return minimize(get_problem("zdt1"), AMOABC(**kw), ("n_eval", 2000), seed=3).F
+        # without hops, whose step memory keeps the steps of at least min_step
+        return minimize(get_problem("zdt1"), AMOABC(hop_rate=0, **kw), ("n_eval", 2000), seed=3).F
 
     off = F(min_step=0)
     assert np.array_equal(F(vanish_rate=0), off)
