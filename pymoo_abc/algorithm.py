@@ -115,7 +115,7 @@ from pymoo_abc.crossover import CrossoverShare, auto_crossover, partner_crossove
 from pymoo_abc.diversity import guide_probabilities, isolation, unheld_picks
 from pymoo_abc.epsilon import initial_level, level, relax
 from pymoo_abc.fitness import pareto_fitness, roulette, weighted_fitness
-from pymoo_abc.hop import StepMemory, auto_hop_rate, hop, relative_steps
+from pymoo_abc.hop import StepMemory, auto_hop_rate, hop, range_of, relative_steps
 from pymoo_abc.mutation import (
     DEFAULT_MUTATIONS,
     FINE_MUTATION,
@@ -587,6 +587,8 @@ class AMOABC(Algorithm):
         self.hop_rate_ = auto_hop_rate(problem.n_var) if rate == "auto" else rate
         self.step_memory = StepMemory() if self.hop_rate_ > 0 else None
         self.n_hop = 0
+        self._span = range_of(self.xl, self.xu)
+        self._steps: list[np.ndarray] = []  # the batch's accepted steps, for the step memory
         on = self.boundary_search > 0 and problem.n_ieq_constr > 0
         self.boundary_credit = OperatorCredit() if on else None
         self.n_boundary = 0
@@ -1071,10 +1073,13 @@ class AMOABC(Algorithm):
         """
         if not self.one_batch:
             self._greedy_rows(parents, np.arange(len(parents)), off, X, F, CV)
-            return
-        rank = occurrence_rank(parents)
-        for r in range(int(rank.max()) + 1 if len(rank) else 0):
-            self._greedy_rows(parents, np.flatnonzero(rank == r), off, X, F, CV)
+        else:
+            rank = occurrence_rank(parents)
+            for r in range(int(rank.max()) + 1 if len(rank) else 0):
+                self._greedy_rows(parents, np.flatnonzero(rank == r), off, X, F, CV)
+        if self._steps:  # one record per batch, in the order the rounds accepted them
+            self.step_memory.record(np.vstack(self._steps), self.n_iter, self.min_step)
+            self._steps = []
 
     def _greedy_rows(self, parents, rows, off: Population, X, F, CV) -> None:
         """Greedy selection of the batch's rows ``rows`` against their sources ``parents[rows]``."""
@@ -1099,8 +1104,7 @@ class AMOABC(Algorithm):
         if self.waggle_sign is not None:
             self._remember(parents, take, X[rows])
         if self.step_memory is not None and take.any():
-            steps = relative_steps(self._X[parents[take]], X[rows[take]], self.xl, self.xu)
-            self.step_memory.record(steps, self.n_iter, self.min_step)
+            self._steps.append(relative_steps(self._X[parents[take]], X[rows[take]], self._span))
         self._replace(parents[take], rows[take], off, X, F, CV)
         np.add.at(self.trials, parents[~take], 1)
         self.trials[parents[take]] = 0

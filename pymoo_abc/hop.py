@@ -83,11 +83,15 @@ class StepMemory:
         return self.lengths[self.cycles >= cycle - self.window]
 
 
-def relative_steps(X: np.ndarray, Y: np.ndarray, xl: np.ndarray, xu: np.ndarray) -> np.ndarray:
-    """``|Y - X|`` per variable as a share of its range (0 where the range is 0)."""
-    span = xu - xl
-    safe = np.where(span > 0, span, 1.0)
-    return np.where(span > 0, np.abs(Y - X) / safe, 0.0)
+def range_of(xl: np.ndarray, xu: np.ndarray) -> np.ndarray:
+    """``xu - xl``, with 1 where a variable is fixed (``xl == xu``: its steps are all 0)."""
+    span = np.asarray(xu, dtype=float) - np.asarray(xl, dtype=float)
+    return np.where(span > 0, span, 1.0)
+
+
+def relative_steps(X: np.ndarray, Y: np.ndarray, span: np.ndarray) -> np.ndarray:
+    """``|Y - X|`` per variable as a share of its range ``span`` (:func:`range_of`)."""
+    return np.abs(Y - X) / span
 
 
 def hop(

@@ -15,6 +15,7 @@ from pymoo_abc.hop import (
     StepMemory,
     auto_hop_rate,
     hop,
+    range_of,
     relative_steps,
 )
 
@@ -59,8 +60,9 @@ def test_default_memory_size_and_window():
 def test_relative_steps_share_of_the_range_and_zero_for_a_fixed_variable():
     xl, xu = np.array([0.0, -5.0, 2.0]), np.array([1.0, 5.0, 2.0])
     X, Y = np.array([[0.5, 0.0, 2.0]]), np.array([[0.25, 5.0, 2.0]])
+    assert range_of(xl, xu).tolist() == [1.0, 10.0, 1.0]
     with np.errstate(all="raise"):
-        assert relative_steps(X, Y, xl, xu).tolist() == [[0.25, 0.5, 0.0]]
+        assert relative_steps(X, Y, range_of(xl, xu)).tolist() == [[0.25, 0.5, 0.0]]
 
 
 # ---------------------------------------------------------------- the hop
