@@ -115,7 +115,14 @@ from pymoo_abc.crossover import CrossoverShare, auto_crossover, partner_crossove
 from pymoo_abc.diversity import guide_probabilities, isolation, unheld_picks
 from pymoo_abc.epsilon import initial_level, level, relax
 from pymoo_abc.fitness import pareto_fitness, roulette, weighted_fitness
-from pymoo_abc.hop import StepMemory, auto_hop_rate, hop, range_of, relative_steps
+from pymoo_abc.hop import (
+    INFEASIBLE_HOP_RATE,
+    StepMemory,
+    auto_hop_rate,
+    hop,
+    range_of,
+    relative_steps,
+)
 from pymoo_abc.mutation import (
     DEFAULT_MUTATIONS,
     FINE_MUTATION,
@@ -394,7 +401,9 @@ class AMOABC(Algorithm):
         mutated (:mod:`pymoo_abc.hop`): the source with one variable moved up or down by the
         length of a recent successful step (a share of its range of at least ``min_step``, one
         of the last 50, from the last 10 cycles); none while there is no such step, and none
-        with ``mutation=None``. A step between two basins of a regularly spaced multimodal
+        with ``mutation=None``. While nothing feasible is archived all of them hop (the colony
+        then minimises the violation alone: C1-DTLZ1 feasible in 22 of seeds 1-22 instead of
+        18). A step between two basins of a regularly spaced multimodal
         function, replayed from a basin bottom, lands on the next bottom where a mutation
         lands on its wall. ``n_hop`` counts the hops, ``step_memory`` holds the lengths. 0:
         off, draw for draw the algorithm without it. Default ``"auto"``: 0.25 up to 100
@@ -913,7 +922,8 @@ class AMOABC(Algorithm):
     def _mutate(self, V: np.ndarray, parents: np.ndarray) -> np.ndarray:
         """Mutate the rows of ``V`` whose source has failed ``mutate_after`` times in a row.
 
-        While the step memory holds a usable length, a ``hop_rate_`` share of them hop from
+        While the step memory holds a usable length, a ``hop_rate_`` share of them (while
+        nothing feasible is archived, :data:`~pymoo_abc.hop.INFEASIBLE_HOP_RATE`: all) hop from
         their source instead (:func:`~pymoo_abc.hop.hop`). Draws no random number while no
         source is stuck, and none for the hops while the memory has nothing usable.
         """
@@ -925,7 +935,9 @@ class AMOABC(Algorithm):
         if self.step_memory is not None:
             lengths = self.step_memory.recent(self.n_iter)
             if len(lengths):
-                hopping = rng.random(len(rows)) < self.hop_rate_
+                feasible = self.pareto_archive.feasible
+                rate = self.hop_rate_ if feasible else INFEASIBLE_HOP_RATE
+                hopping = rng.random(len(rows)) < rate
                 hops, rows = rows[hopping], rows[~hopping]
                 if len(hops):
                     V[hops] = hop(self._X[parents[hops]], lengths, self.xl, self.xu, rng)

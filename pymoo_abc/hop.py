@@ -11,9 +11,11 @@ lands on the next bottom. So the colony keeps the lengths of its successful step
 ``min_step`` of the range (:class:`StepMemory`: the last :data:`HOP_MEMORY`, usable for
 :data:`HOP_WINDOW` cycles), and a share ``hop_rate`` of the candidates of stuck sources, which
 would otherwise be mutated, *hop* instead (:func:`hop`): the source with one variable moved by
-a remembered length, up or down. Where large steps stop succeeding (a unimodal problem once it
-has converged) the memory empties within the window and the stuck sources are all mutated again.
-See :ref:`defaults-hop` for the measurements.
+a remembered length, up or down; while nothing feasible is archived all of them do
+(:data:`INFEASIBLE_HOP_RATE`: the colony then minimises the violation alone, which on
+C1-DTLZ1 is DTLZ1's multimodal distance function). Where large steps stop succeeding (a
+unimodal problem once it has converged) the memory empties within the window and the stuck
+sources are all mutated again. See :ref:`defaults-hop` for the measurements.
 """
 
 from __future__ import annotations
@@ -24,6 +26,10 @@ import numpy as np
 AUTO_HOP_VARS = 100
 #: ``hop_rate="auto"``: the share of the stuck sources' candidates that hop
 AUTO_HOP_RATE = 0.25
+#: while nothing feasible is archived, the share of the stuck sources' candidates that hop
+#: (every one: C1-DTLZ1 feasible in 59 of seeds 1-60 instead of 46 at 0.25, MW1 in 59 instead
+#: of 60)
+INFEASIBLE_HOP_RATE = 1.0
 #: most step lengths remembered (the latest)
 HOP_MEMORY = 50
 #: cycles for which a remembered step length stays usable

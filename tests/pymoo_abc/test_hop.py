@@ -122,6 +122,27 @@ def test_stuck_sources_hop_and_the_memory_holds_recent_large_steps():
     assert np.all(m.lengths >= algo.min_step) and np.all(m.lengths <= 1)
 
 
+def test_while_nothing_is_feasible_every_stuck_candidate_hops():
+    # C1-DTLZ1 starts infeasible: the colony minimises the violation, DTLZ1's g
+    problem = get_problem("c1dtlz1", n_var=7, n_obj=3)
+    algo = AMOABC()
+    algo.setup(problem, termination=("n_eval", 10000), seed=1)  # seed 1 gets feasible in the run
+    seen = {True: [0, 0], False: [0, 0]}  # archive feasible -> [stuck rows, hops]
+    while algo.has_next():
+        hops = algo.n_hop
+        pop = algo.ask()  # asking changes neither the archive nor the memory
+        usable = algo.n_iter is not None and len(algo.step_memory.recent(algo.n_iter)) > 0
+        if algo.phase in ("employed", "onlooker") and usable:
+            feasible = algo.pareto_archive.feasible
+            stuck = int((algo.trials[algo._parents] >= algo.mutate_after).sum())
+            seen[feasible][0] += stuck
+            seen[feasible][1] += algo.n_hop - hops
+        algo.evaluator.eval(problem, pop)
+        algo.tell(infills=pop)
+    assert seen[False][0] > 0 and seen[False][1] == seen[False][0]  # all of them
+    assert seen[True][0] > 0 and 0 < seen[True][1] < seen[True][0]  # a share
+
+
 def test_no_hop_while_no_source_is_stuck_or_without_mutation():
     assert run("zdt1", n_eval=2000, mutate_after=10**9).algorithm.n_hop == 0
     assert run("zdt1", n_eval=2000, mutation=None).algorithm.n_hop == 0
