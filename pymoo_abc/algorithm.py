@@ -594,7 +594,7 @@ class AMOABC(Algorithm):
         self._crossings = []
         rate = self.hop_rate
         self.hop_rate_ = auto_hop_rate(problem.n_var) if rate == "auto" else rate
-        self.step_memory = StepMemory() if self.hop_rate_ > 0 else None
+        self.step_memory = StepMemory(self.min_step) if self.hop_rate_ > 0 else None
         self.n_hop = 0
         self._span = range_of(self.xl, self.xu)
         self._steps: list[np.ndarray] = []  # the batch's accepted steps, for the step memory
@@ -1090,7 +1090,7 @@ class AMOABC(Algorithm):
             for r in range(int(rank.max()) + 1 if len(rank) else 0):
                 self._greedy_rows(parents, np.flatnonzero(rank == r), off, X, F, CV)
         if self._steps:  # one record per batch, in the order the rounds accepted them
-            self.step_memory.record(np.vstack(self._steps), self.n_iter, self.min_step)
+            self.step_memory.record(np.vstack(self._steps), self.n_iter)
             self._steps = []
 
     def _greedy_rows(self, parents, rows, off: Population, X, F, CV) -> None:

@@ -52,6 +52,8 @@ class StepMemory:
 
     Parameters
     ----------
+    threshold : float
+        Least length kept (AMOABC's ``min_step``); a length of 0 is never kept.
     size : int
         Most lengths kept (the latest ones).
     window : int
@@ -59,13 +61,16 @@ class StepMemory:
 
     Examples
     --------
-    >>> m = StepMemory(size=3, window=2)
-    >>> m.record(np.array([[0.5, 0.01], [0.0, 0.2]]), cycle=1, threshold=0.02)
+    >>> m = StepMemory(threshold=0.02, size=3, window=2)
+    >>> m.record(np.array([[0.5, 0.01], [0.0, 0.2]]), cycle=1)
     >>> m.recent(3).tolist(), m.recent(4).tolist()
     ([0.5, 0.2], [])
     """
 
-    def __init__(self, size: int = HOP_MEMORY, window: int = HOP_WINDOW) -> None:
+    def __init__(
+        self, threshold: float = 0.0, size: int = HOP_MEMORY, window: int = HOP_WINDOW
+    ) -> None:
+        self.threshold = float(threshold)
         self.size = int(size)
         self.window = int(window)
         self.lengths = np.zeros(0)
@@ -74,11 +79,11 @@ class StepMemory:
     def __len__(self) -> int:
         return len(self.lengths)
 
-    def record(self, steps: np.ndarray, cycle: int, threshold: float) -> None:
+    def record(self, steps: np.ndarray, cycle: int) -> None:
         """Keep the entries of ``steps`` (relative lengths ``|dx| / range``) of at least
         ``threshold`` (and above 0), in row-major order, as steps of cycle ``cycle``."""
         steps = np.asarray(steps, dtype=float).ravel()
-        big = steps[(steps >= threshold) & (steps > 0)]
+        big = steps[(steps >= self.threshold) & (steps > 0)]
         if len(big) == 0:
             return
         self.lengths = np.concatenate([self.lengths, big])[-self.size :]

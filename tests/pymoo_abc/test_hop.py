@@ -29,23 +29,23 @@ def run(problem="zdt4", n_eval=3000, seed=1, **kw):
 
 
 def test_memory_keeps_the_steps_of_at_least_the_threshold_in_row_major_order():
-    m = StepMemory()
-    m.record(np.array([[0.3, 0.0, 0.02], [0.019, 0.5, 0.0]]), cycle=4, threshold=0.02)
+    m = StepMemory(threshold=0.02)
+    m.record(np.array([[0.3, 0.0, 0.02], [0.019, 0.5, 0.0]]), cycle=4)
     assert m.lengths.tolist() == [0.3, 0.02, 0.5] and m.cycles.tolist() == [4, 4, 4]
-    m.record(np.zeros((2, 3)), cycle=5, threshold=0.02)  # nothing large: nothing kept
+    m.record(np.zeros((2, 3)), cycle=5)  # nothing large: nothing kept
     assert len(m) == 3
 
 
 def test_a_zero_threshold_keeps_only_steps_that_moved():
-    m = StepMemory()
-    m.record(np.array([[0.0, 1e-9]]), cycle=1, threshold=0.0)
+    m = StepMemory(threshold=0.0)
+    m.record(np.array([[0.0, 1e-9]]), cycle=1)
     assert m.lengths.tolist() == [1e-9]
 
 
 def test_memory_keeps_the_latest_and_forgets_after_the_window():
     m = StepMemory(size=4, window=3)
-    m.record(np.array([[0.1, 0.2, 0.3]]), cycle=1, threshold=0.0)
-    m.record(np.array([[0.4, 0.5]]), cycle=2, threshold=0.0)
+    m.record(np.array([[0.1, 0.2, 0.3]]), cycle=1)
+    m.record(np.array([[0.4, 0.5]]), cycle=2)
     assert m.lengths.tolist() == [0.2, 0.3, 0.4, 0.5]  # the oldest dropped
     assert m.recent(4).tolist() == [0.2, 0.3, 0.4, 0.5]
     assert m.recent(5).tolist() == [0.4, 0.5]  # cycle 1 is more than 3 cycles old
