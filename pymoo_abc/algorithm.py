@@ -64,11 +64,11 @@ vanishing moves is recombined; by default all of them beyond 300 variables, and 
 share that follows what the recombined and the kept candidates bring into the archive
 (:mod:`pymoo_abc.credit`, measured on the batch before its greedy selection).
 
-With ``epsilon_until > 0`` (and an evaluation budget) the colony's comparisons -- greedy
-selection, the onlookers' roulette and the ranking of the initial sample -- treat a violation
-below the level ``epsilon()`` as feasible; the level starts at the violation of the best fifth
-of the initial sample and shrinks to 0 over that share of the budget (:mod:`pymoo_abc.epsilon`).
-The archive takes truly feasible solutions only.
+With ``epsilon_until_ > 0`` (by default 0.7 up to 100 variables) and an evaluation budget, the
+colony's comparisons -- greedy selection, the onlookers' roulette and the ranking of the initial
+sample -- treat a violation below the level ``epsilon()`` as feasible; the level starts at the
+violation of the best fifth of the initial sample and shrinks to 0 over that share of the budget
+(:mod:`pymoo_abc.epsilon`). The archive takes truly feasible solutions only.
 
 With ``waggle=True`` a source remembers the direction of its last successful step (the sign of
 each moved dimension, ``waggle_sign``) and its next bees, employed or onlooker, repeat that
@@ -113,7 +113,7 @@ from pymoo_abc.budget import max_evaluations, max_generations
 from pymoo_abc.credit import OperatorCredit, credit_of
 from pymoo_abc.crossover import CrossoverShare, auto_crossover, partner_crossover
 from pymoo_abc.diversity import guide_probabilities, isolation, unheld_picks
-from pymoo_abc.epsilon import initial_level, level, relax
+from pymoo_abc.epsilon import auto_epsilon_until, initial_level, level, relax
 from pymoo_abc.fitness import pareto_fitness, roulette, weighted_fitness
 from pymoo_abc.hop import (
     INFEASIBLE_HOP_RATE,
@@ -420,13 +420,16 @@ class AMOABC(Algorithm):
         drawn plain or segment move; a failure, a scout or a re-seeding forgets the direction.
         ``waggle_sign`` holds the memory. Default ``False``: it lost on DTLZ4 and won nowhere
         beyond noise (:ref:`measured <defaults-waggle>`).
-    epsilon_until : float
+    epsilon_until : float or "auto"
         The epsilon-constraint schedule (:mod:`pymoo_abc.epsilon`, Takahama and Sakai): over
         the first ``epsilon_until`` of the evaluation budget the colony's comparisons count a
         violation below a shrinking level as feasible; the archive stays truly feasible.
-        Needs an evaluation-limited termination (else off). Default 0 (off): at 0.5 it gained
-        on MW2 and TNK and lost on OSY, and MW1 stayed feasible in 11 of 30 seeds either way
-        (:ref:`measured <defaults-epsilon>`).
+        Needs an evaluation-limited termination (else off); 0: off, and unconstrained
+        problems run draw for draw the same whatever the value. Default ``"auto"``
+        (``epsilon_until_``): 0.7 up to 100 variables, 0 beyond, where the path instances
+        changed by no significant amount. On seeds 1-60, MW1 reached HV > 0 in all 60 runs
+        instead of 57 and C1-DTLZ1 in 58 instead of 59; MW1 rose on seeds 1-30 and 31-60,
+        MW2 and MW3 rose and OSY fell on 31-60 (:ref:`measured <defaults-epsilon>`).
     boundary_search : float
         Constrained problems: at most ``boundary_search * n_sources`` boundary candidates a
         cycle (at least one while any move crossed), where moves went from a feasible source
@@ -482,7 +485,7 @@ class AMOABC(Algorithm):
         partner_crossover: float | str = "auto",
         hop_rate: float | str = "auto",
         waggle: bool = False,
-        epsilon_until: float = 0.0,
+        epsilon_until: float | str = "auto",
         boundary_search: float = 1.0,
         one_batch: bool = True,
         output: Output = AMOABC_OUTPUT,
@@ -536,7 +539,7 @@ class AMOABC(Algorithm):
         )
         self.hop_rate = _check_rate_or_labels("hop_rate", hop_rate)
         self.waggle = check_bool("waggle", waggle)
-        self.epsilon_until = check_number("epsilon_until", epsilon_until, 0, 1)
+        self.epsilon_until = _check_rate_or_labels("epsilon_until", epsilon_until)
         self.boundary_search = check_number("boundary_search", boundary_search, 0, 1)
         self.one_batch = check_bool("one_batch", one_batch)
         self.sampling = _check_sampling(sampling)
@@ -594,6 +597,8 @@ class AMOABC(Algorithm):
         self._crossings = []
         rate = self.hop_rate
         self.hop_rate_ = auto_hop_rate(problem.n_var) if rate == "auto" else rate
+        rate = self.epsilon_until
+        self.epsilon_until_ = auto_epsilon_until(problem.n_var) if rate == "auto" else rate
         self.step_memory = StepMemory(self.min_step) if self.hop_rate_ > 0 else None
         self.n_hop = 0
         self._span = range_of(self.xl, self.xu)
@@ -627,7 +632,8 @@ class AMOABC(Algorithm):
             self._note_signed(G)
         Fs = F if self.weights is None else (F @ self.weights)[:, None]
         finite_budget = math.isfinite(self._max_evals)
-        self.eps0 = initial_level(CV) if self.epsilon_until > 0 and finite_budget else 0.0
+        on = self.epsilon_until_ > 0 and finite_budget
+        self.eps0 = initial_level(CV) if on else 0.0
         if len(infills) < self.n_sources:  # the budget did not even allow the initial colony
             self.termination.terminate()
             keep = np.arange(len(infills))
@@ -773,8 +779,9 @@ class AMOABC(Algorithm):
 
     def epsilon(self) -> float:
         """The current level of the epsilon-constraint schedule (:mod:`pymoo_abc.epsilon`)."""
-        until = self.epsilon_until * self._max_evals
-        return level(self.eps0, self.evaluator.n_eval, until) if self.eps0 > 0 else 0.0
+        if self.eps0 <= 0:
+            return 0.0
+        return level(self.eps0, self.evaluator.n_eval, self.epsilon_until_ * self._max_evals)
 
     def _progress(self) -> float:
         """Share of the run spent: of the evaluation budget, else of the cycles (else inf)."""

@@ -14,7 +14,10 @@ relaxed violation; the external archive takes truly feasible solutions only, so 
 reports is never infeasible.
 
 On a problem whose violation has local minima that its objectives do not have (MW1's
-``sin ** 8`` term), the objectives then pull the colony past them.
+``sin ** 8`` term), the objectives then pull the colony past them. AMOABC's default,
+``epsilon_until="auto"`` (:func:`auto_epsilon_until`), runs the schedule over the first
+:data:`AUTO_EPSILON_UNTIL` of the budget up to :data:`AUTO_EPSILON_VARS` variables; see
+:ref:`defaults-epsilon` for the measurements.
 """
 
 from __future__ import annotations
@@ -23,10 +26,26 @@ import math
 
 import numpy as np
 
+#: ``epsilon_until="auto"``: the schedule runs up to this many variables, not beyond
+AUTO_EPSILON_VARS = 100
+#: ``epsilon_until="auto"``: the share of the evaluation budget over which the level shrinks
+AUTO_EPSILON_UNTIL = 0.7
+
 #: share of the initial sample whose violation sets the starting level (Takahama and Sakai)
 THETA = 0.2
 #: exponent of the level's decay (Takahama and Sakai's ``cp``)
 POWER = 5
+
+
+def auto_epsilon_until(n_var: int) -> float:
+    """The ``epsilon_until="auto"`` rule: :data:`AUTO_EPSILON_UNTIL` up to 100 variables, else 0.
+
+    Examples
+    --------
+    >>> auto_epsilon_until(15), auto_epsilon_until(101)
+    (0.7, 0.0)
+    """
+    return AUTO_EPSILON_UNTIL if n_var <= AUTO_EPSILON_VARS else 0.0
 
 
 def initial_level(CV: np.ndarray, theta: float = THETA) -> float:

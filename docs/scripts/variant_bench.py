@@ -8,12 +8,14 @@ A maintenance script: from the repository root, run
 :data:`VARIANTS`, ``--baseline`` the one the others are tested against, default ``none``).
 Every run is judged as ``pymoo-abc bench`` judges it: the normalised HV on suite problems, the
 raw HV against the bench's reference point on arenas, which start from their prioritized plan.
-Every variant runs with ``partner_crossover=0`` and ``hop_rate=0`` unless it names them
-(:data:`BEFORE_CROSSOVER`: the variants were measured before them), so ``default`` is the
-default before both, ``cross`` the default before the hops and ``hop`` the current one. It
+Every variant runs with ``partner_crossover=0``, ``hop_rate=0`` and ``epsilon_until=0`` unless
+it names them (:data:`BEFORE_CROSSOVER`: the variants were measured before them), so
+``default`` is the default before all three, ``cross`` the default before the hops, ``hop`` the
+default before the epsilon schedule and ``eps`` the current one. It
 prints one line per problem: the median HV of the baseline, then of each
 variant with the two-sided Wilcoxon rank-sum test against the baseline (``+``/``-``
-significantly higher/lower at 5 %, ``=`` not).
+significantly higher/lower at 5 %, ``=`` not) and, in square brackets, how many of its runs
+reached HV > 0.
 """
 
 from __future__ import annotations
@@ -42,11 +44,12 @@ _ALWAYS20 = {"vanish_rate": 1.0, "reseed_after": 20}
 #: the classic scouts also while nothing feasible is archived: the default before it
 _CLASSIC = {"infeasible_limit": None}
 
-#: what every variant runs with unless it names it: the defaults before ``partner_crossover``
-#: and ``hop_rate``, against which all the variants below but the ``cross*`` and ``hop*`` ones
-#: were measured (so "default" is the default before both, "cross" the default before the
-#: hops, and "hop" the current default)
-BEFORE_CROSSOVER = {"partner_crossover": 0, "hop_rate": 0}
+#: what every variant runs with unless it names it: the defaults before ``partner_crossover``,
+#: ``hop_rate`` and ``epsilon_until="auto"``, against which all the variants below but the
+#: ``cross*``, ``hop*`` and ``eps`` ones were measured (so "default" is the default before all
+#: three, "cross" the default before the hops, "hop" the default before the epsilon schedule
+#: and "eps" the current default)
+BEFORE_CROSSOVER = {"partner_crossover": 0, "hop_rate": 0, "epsilon_until": 0}
 
 #: name -> AMOABC keyword arguments (on top of :data:`BEFORE_CROSSOVER`)
 VARIANTS = {
@@ -116,9 +119,13 @@ VARIANTS = {
     "cross10": {"partner_crossover": 0.1},
     "cross20": {"partner_crossover": 0.2},
     "cross30": {"partner_crossover": 0.3},
-    # the hops of stuck sources (against "cross"): "hop" is the current default
+    # the hops of stuck sources (against "cross"): "hop" is the default before the epsilon
+    # schedule
     "hop": {"partner_crossover": "auto", "hop_rate": "auto"},
     "hop125": {"partner_crossover": "auto", "hop_rate": 0.125},
+    # the epsilon-constraint schedule up to 100 variables (against "hop"): the current default
+    "eps": {"partner_crossover": "auto", "hop_rate": "auto", "epsilon_until": "auto"},
+    "eps07all": {"partner_crossover": "auto", "hop_rate": "auto", "epsilon_until": 0.7},
 }
 
 
@@ -163,13 +170,18 @@ def main() -> None:
     print("problem".ljust(18) + "".join(v.rjust(22) for v in variants))
     for p in args.problems:
         base = [hv[p, args.baseline, s, args.n_eval] for s in seeds]
-        line = f"{p:18s}{statistics.median(base):22.4f}"
+        line = f"{p:18s}{statistics.median(base):14.4f} [{_positive(base)}]"
         for v in variants[1:]:
             vals = [hv[p, v, s, args.n_eval] for s in seeds]
             med, pval = statistics.median(vals), ranksums(vals, base).pvalue
             sign = "=" if not pval < 0.05 else ("+" if med > statistics.median(base) else "-")
-            line += f"{med:14.4f} ({sign}{pval:.2f})"
+            line += f"{med:14.4f} ({sign}{pval:.2f}) [{_positive(vals)}]"
         print(line)
+
+
+def _positive(values: list[float]) -> str:
+    """``k/n``: how many of the runs reached HV > 0."""
+    return f"{sum(v > 0 for v in values)}/{len(values)}"
 
 
 if __name__ == "__main__":

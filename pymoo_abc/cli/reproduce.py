@@ -64,7 +64,7 @@ def paper_task(arena: str, kind: str, algorithm: str, seed: int, variant: str = 
     """One run at the paper's settings: its colony, its budget, ``n_gen`` = 120 cycles + 1."""
     n_src = PAPER_SOURCES[arena]
     # the paper's colony: its initial sample is its sources, and only the ABC move (no segment
-    # move, no crossover, no hop)
+    # move, no crossover, no hop), with Deb's rules throughout (no epsilon schedule)
     options = {
         "n_sources": n_src,
         "limit": PAPER_LIMIT,
@@ -73,6 +73,7 @@ def paper_task(arena: str, kind: str, algorithm: str, seed: int, variant: str = 
         "segment_rate": 0.0,
         "partner_crossover": 0.0,
         "hop_rate": 0.0,
+        "epsilon_until": 0.0,
     }
     budget = n_src * (1 + 2 * PAPER_CYCLES) + PAPER_SCOUTS * PAPER_CYCLES
     return Task(arena, algorithm, seed, budget, checkpoints=0, n_gen=PAPER_CYCLES + 1,

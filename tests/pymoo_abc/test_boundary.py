@@ -159,8 +159,8 @@ def test_boundary_search_brings_tnks_archive_onto_the_boundary():
         return np.median(np.abs(G).min(axis=1)), len(res.F)
 
     (on, n_on), (off, n_off) = closeness(1.0), closeness(0.0)
-    # measured at seeds 1-3: median |g| 3e-5 to 4e-5 on, 0.0056-0.0129 off; 69-82 points
-    # archived against 19-28
+    # measured at seeds 1-3: median |g| 4e-5 to 8e-5 on, 0.0080-0.0153 off; 69-76 points
+    # archived against 23-25
     assert on < off / 2
     assert n_on > n_off
 
@@ -180,8 +180,9 @@ def test_the_phase_is_large_where_the_front_is_on_the_boundary_and_small_where_n
         algo = minimize(get_problem(name), _Phases(), ("n_eval", 3000), seed=2).algorithm
         return sum(n for p, n in algo.batches if p == BOUNDARY)
 
-    # TNK's front is the boundary: measured 946-950 of 3000 evaluations at seeds 1-3. BNH's
-    # front is mostly inside: few moves cross to where the archive would take them (12-24
+    # TNK's front is the boundary: measured 697-745 of 3000 evaluations at seeds 1-3 (946-950
+    # with epsilon_until=0: under the epsilon schedule fewer moves count as crossing). BNH's
+    # front is mostly inside: few moves cross to where the archive would take them (10-37
     # candidates, seeds 1-3)
     assert spent("tnk") > 500
     assert spent("bnh") < 100

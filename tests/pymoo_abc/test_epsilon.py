@@ -6,7 +6,16 @@ from pymoo.optimize import minimize
 from pymoo.problems import get_problem
 
 from pymoo_abc import AMOABC
-from pymoo_abc.epsilon import POWER, THETA, initial_level, level, relax
+from pymoo_abc.epsilon import (
+    AUTO_EPSILON_UNTIL,
+    AUTO_EPSILON_VARS,
+    POWER,
+    THETA,
+    auto_epsilon_until,
+    initial_level,
+    level,
+    relax,
+)
 
 # ---------------------------------------------------------------- functions
 
@@ -57,7 +66,9 @@ def test_unconstrained_runs_are_unchanged_draw_for_draw():
     problem = get_problem("zdt1")
     a = minimize(problem, AMOABC(), ("n_eval", 2000), seed=3)
     b = minimize(problem, AMOABC(epsilon_until=0.8), ("n_eval", 2000), seed=3)
-    assert b.algorithm.eps0 == 0.0
+    c = minimize(problem, AMOABC(epsilon_until=0.0), ("n_eval", 2000), seed=3)
+    assert a.algorithm.eps0 == b.algorithm.eps0 == 0.0
+    assert np.array_equal(a.F, c.F)
     assert np.array_equal(a.F, b.F)
 
 
@@ -87,3 +98,36 @@ def test_the_level_shrinks_and_the_archive_stays_feasible():
     assert algo.eps0 > 0 and levels[0] > 0 and levels[-1] == 0.0
     assert all(a >= b for a, b in zip(levels[:-1], levels[1:], strict=True))
     assert relaxed > 0  # infeasible sources were judged as feasible while the level was up
+
+
+# ---------------------------------------------------------------- epsilon_until="auto"
+
+
+def test_auto_rule_runs_the_schedule_up_to_100_variables():
+    assert AUTO_EPSILON_UNTIL == 0.7 and AUTO_EPSILON_VARS == 100
+    assert auto_epsilon_until(1) == auto_epsilon_until(100) == AUTO_EPSILON_UNTIL
+    assert auto_epsilon_until(101) == 0.0
+
+
+@pytest.mark.parametrize(("n_var", "expected"), [(15, 0.7), (120, 0.0)])
+def test_auto_is_the_default_and_resolves_by_the_number_of_variables(n_var, expected):
+    algo = AMOABC()
+    assert algo.epsilon_until == "auto"
+    algo.setup(get_problem("mw1", n_var=n_var), termination=("n_eval", 500), seed=1)
+    assert algo.epsilon_until_ == expected
+    algo.tell(infills=algo.evaluator.eval(algo.problem, algo.ask()))  # the initial sample
+    assert (algo.eps0 > 0) == (expected > 0)  # MW1's initial sample is all infeasible
+
+
+def test_auto_is_an_explicit_share_of_07_draw_for_draw():
+    problem = get_problem("mw1")
+    a = minimize(problem, AMOABC(), ("n_eval", 1500), seed=4)
+    b = minimize(problem, AMOABC(epsilon_until=AUTO_EPSILON_UNTIL), ("n_eval", 1500), seed=4)
+    c = minimize(problem, AMOABC(epsilon_until=0.0), ("n_eval", 1500), seed=4)
+    assert np.array_equal(a.algorithm.pareto_archive.F, b.algorithm.pareto_archive.F)
+    assert a.algorithm.eps0 > 0 and c.algorithm.eps0 == 0.0
+
+
+def test_unknown_label_names_the_parameter():
+    with pytest.raises(ValueError, match="epsilon_until.*'auto'"):
+        AMOABC(epsilon_until="adaptive")
