@@ -31,6 +31,8 @@ import argparse  # noqa: E402
 import statistics  # noqa: E402
 from concurrent.futures import ProcessPoolExecutor  # noqa: E402
 
+from pymoo.operators.mutation.pm import PM  # noqa: E402
+
 from pymoo_abc.cli.parser import int_between  # noqa: E402
 from pymoo_abc.cli.registry import known_problems  # noqa: E402
 from pymoo_abc.mutation import COARSE_MUTATION, FINE_MUTATION  # noqa: E402
@@ -126,6 +128,11 @@ VARIANTS = {
     # the epsilon-constraint schedule up to 100 variables (against "hop"): the current default
     "eps": {"partner_crossover": "auto", "hop_rate": "auto", "epsilon_until": "auto"},
     "eps07all": {"partner_crossover": "auto", "hop_rate": "auto", "epsilon_until": 0.7},
+    # a third, finest polynomial mutation of stuck sources (against "eps")
+    "pm200": {
+        "partner_crossover": "auto", "hop_rate": "auto", "epsilon_until": "auto",
+        "mutation": (FINE_MUTATION, COARSE_MUTATION, PM(prob=1.0, eta=200)),
+    },
 }
 
 
