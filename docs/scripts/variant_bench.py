@@ -15,7 +15,9 @@ default before the epsilon schedule and ``eps`` the current one. It
 prints one line per problem: the median HV of the baseline, then of each
 variant with the two-sided Wilcoxon rank-sum test against the baseline (``+``/``-``
 significantly higher/lower at 5 %, ``=`` not) and, in square brackets, how many of its runs
-reached HV > 0.
+reached HV > 0. ``--runs-csv FILE`` also writes every run as a row of the bench's ``runs.csv``,
+the variant's name in the ``algorithm`` column, for ``docs/scripts/suite_table.py --amoabc
+VARIANT``, which sets a variant against the peers' stored runs.
 """
 
 from __future__ import annotations
@@ -133,11 +135,21 @@ VARIANTS = {
         "partner_crossover": "auto", "hop_rate": "auto", "epsilon_until": "auto",
         "mutation": (FINE_MUTATION, COARSE_MUTATION, PM(prob=1.0, eta=200)),
     },
+    # the mutation of stuck sources from their second failure, or always (against "eps")
+    "eps_after2": {
+        "partner_crossover": "auto", "hop_rate": "auto", "epsilon_until": "auto",
+        "mutate_after": 2,
+    },
+    "eps_after0": {
+        "partner_crossover": "auto", "hop_rate": "auto", "epsilon_until": "auto",
+        "mutate_after": 0,
+    },
 }
 
 
-def run(job: tuple[str, str, int, int]) -> float:
-    """The HV of one run ``(problem, variant, seed, n_eval)``."""
+def run(job: tuple[str, str, int, int]) -> dict:
+    """The ``runs.csv`` row of one run ``(problem, variant, seed, n_eval)``, named for the
+    variant."""
     from pymoo_abc.cli.reference import front_bounds
     from pymoo_abc.cli.registry import get_problem_spec
     from pymoo_abc.cli.run import Task, run_task
@@ -151,7 +163,7 @@ def run(job: tuple[str, str, int, int]) -> float:
         problem, "amoabc", seed, n_eval, ref, checkpoints=0,
         options={**BEFORE_CROSSOVER, **VARIANTS[variant]}, hv_scale=scale,
     )
-    return run_task(task).hv
+    return {**run_task(task).row(), "algorithm": variant}
 
 
 def main() -> None:
@@ -165,6 +177,7 @@ def main() -> None:
     parser.add_argument("--first-seed", type=POSITIVE, default=1)
     parser.add_argument("--n-eval", type=POSITIVE, default=10000)
     parser.add_argument("--workers", type=POSITIVE, default=2)
+    parser.add_argument("--runs-csv", metavar="FILE", help="also write every run to FILE")
     args = parser.parse_args()
     unknown = [p for p in args.problems if p not in known_problems()]
     if unknown:
@@ -172,8 +185,20 @@ def main() -> None:
     variants = list(dict.fromkeys([args.baseline, *args.variants]))
     seeds = range(args.first_seed, args.first_seed + args.seeds)
     jobs = [(p, v, s, args.n_eval) for p in args.problems for v in variants for s in seeds]
+    out = None
+    if args.runs_csv:  # opened before the runs: an unwritable path fails at once
+        try:
+            out = open(args.runs_csv, "w", encoding="utf-8")  # noqa: SIM115
+        except OSError as exc:
+            parser.error(f"--runs-csv: cannot write {args.runs_csv}: {exc.strerror}")
     with ProcessPoolExecutor(args.workers) as pool:
-        hv = dict(zip(jobs, pool.map(run, jobs), strict=True))
+        rows = list(pool.map(run, jobs))
+    if out is not None:
+        from pymoo_abc.cli.store import RUN_COLUMNS, csv_text
+
+        with out:
+            out.write(csv_text(RUN_COLUMNS, [[r[c] for c in RUN_COLUMNS] for r in rows]))
+    hv = {job: row["hv"] for job, row in zip(jobs, rows, strict=True)}
     print("problem".ljust(18) + "".join(v.rjust(22) for v in variants))
     for p in args.problems:
         base = [hv[p, args.baseline, s, args.n_eval] for s in seeds]
