@@ -4,29 +4,30 @@ A maintenance script, not part of the installed package: from the repository roo
 
     python docs/scripts/suite_table.py docs/data/suite_runs.csv [more/runs.csv ...]
 
-Each file is a ``runs.csv`` of ``pymoo-abc bench`` (``docs/data/suite_runs.csv`` holds the
-runs behind the docs' table); a later file's run replaces an earlier one's for the same problem,
+Each file is a ``runs.csv`` of ``pymoo-abc bench`` (``docs/data/suite_runs.csv`` holds the runs
+behind the docs' table); a later file's run replaces an earlier one's for the same problem,
 algorithm and seed, so a change of AMOABC is judged against the stored peers by running only
 ``pymoo-abc bench --suite standard --algorithms amoabc --seeds 11 --n-eval 10000 --out new/``
 and passing ``new/runs.csv`` after the stored file. It prints the rows of the docs' list-table
 (the median normalised HV, the best in bold where it is above 0, and the two-sided Wilcoxon
-rank-sum test against AMOABC: ``+``/``-`` significantly higher/lower at 5 %, ``=`` not), then
-per problem AMOABC's median over the best peer's and how many runs of each algorithm reached
-HV > 0. ``--amoabc NAME`` takes the runs named ``NAME`` as AMOABC's column instead of those
-named ``amoabc``: a variant of ``docs/scripts/variant_bench.py --runs-csv FILE``, passed after
-the stored file, is then set against the stored peers.
+rank-sum test against AMOABC, the bench's :func:`~pymoo_abc.cli.summary.rank_sum`: ``+``/``-``
+significantly higher/lower at 5 %, ``=`` not), then per problem AMOABC's median over the best
+peer's and how many runs of each algorithm reached HV > 0. ``--amoabc NAME`` takes the runs
+named ``NAME`` as AMOABC's column instead of those named ``amoabc``: a variant of
+``docs/scripts/variant_bench.py --runs-csv FILE``, passed after the stored file, is then set
+against the stored peers.
 """
 
 from __future__ import annotations
 
 import argparse
-import csv
 import statistics
 from collections import defaultdict
-
-from scipy.stats import ranksums
+from pathlib import Path
 
 from pymoo_abc.cli.registry import suite_problems
+from pymoo_abc.cli.store import RunsFile, RunsFileError
+from pymoo_abc.cli.summary import ALPHA, rank_sum
 
 __all__ = ["read_runs", "table_rows", "main"]
 
@@ -37,12 +38,21 @@ SIX_DIGITS = ("bnh", "mw7")
 
 
 def read_runs(paths: list[str]) -> dict[tuple[str, str], dict[int, float]]:
-    """``(problem, algorithm) -> {seed: hv}`` from ``runs.csv`` files, later files winning."""
+    """``(problem, algorithm) -> {seed: hv}`` from ``runs.csv`` files, later files winning.
+
+    Raises
+    ------
+    FileNotFoundError
+        For a path that is not a file.
+    pymoo_abc.cli.store.RunsFileError
+        For a file that is not a ``runs.csv`` (naming the file and the line).
+    """
     hv: dict[tuple[str, str], dict[int, float]] = defaultdict(dict)
-    for path in paths:
-        with open(path, newline="") as f:
-            for row in csv.DictReader(f):
-                hv[row["problem"], row["algorithm"]][int(row["seed"])] = float(row["hv"])
+    for path in map(Path, paths):
+        if not path.is_file():
+            raise FileNotFoundError(f"{path}: no such file")
+        for row in RunsFile(path).rows():
+            hv[row["problem"], row["algorithm"]][int(row["seed"])] = float(row["hv"])
     return hv
 
 
@@ -76,10 +86,9 @@ def table_rows(
             if medians[a] == best and best > 0:
                 cell = f"**{cell}**"
             if a != "amoabc":
-                values = list(runs[a].values())
-                p = 1.0 if sorted(values) == sorted(base) else ranksums(values, base).pvalue
+                p = rank_sum(list(runs[a].values()), base)
                 higher = medians[a] > medians["amoabc"]
-                cell += " (=)" if not p < 0.05 else (" (+)" if higher else " (-)")
+                cell += " (=)" if not p < ALPHA else (" (+)" if higher else " (-)")
             lines.append(f"     - {cell}")
         peers = [m for a, m in medians.items() if a != "amoabc"]
         ratio = medians["amoabc"] / max(peers) if peers and max(peers) > 0 else float("nan")
@@ -102,12 +111,8 @@ def main() -> None:
     args = parser.parse_args()
     try:
         runs = read_runs(args.runs)
-    except OSError as exc:
-        parser.error(f"cannot read {exc.filename}: {exc.strerror}")
-    except KeyError as exc:
-        parser.error(f"not a runs.csv of pymoo-abc bench: no column {exc}")
-    except ValueError as exc:
-        parser.error(f"not a runs.csv of pymoo-abc bench: {exc}")
+    except (OSError, RunsFileError) as exc:
+        parser.error(str(exc))
     if not any(name == args.amoabc for _, name in runs):
         parser.error(f"no runs named {args.amoabc!r} in {', '.join(args.runs)}")
     lines, summary = table_rows(runs, args.amoabc)

@@ -37,6 +37,7 @@ from pymoo.operators.mutation.pm import PM  # noqa: E402
 
 from pymoo_abc.cli.parser import int_between  # noqa: E402
 from pymoo_abc.cli.registry import known_problems  # noqa: E402
+from pymoo_abc.cli.store import RunsFile  # noqa: E402
 from pymoo_abc.mutation import COARSE_MUTATION, FINE_MUTATION  # noqa: E402
 
 #: argparse type of the counts: an integer >= 1
@@ -54,6 +55,9 @@ _CLASSIC = {"infeasible_limit": None}
 #: three, "cross" the default before the hops, "hop" the default before the epsilon schedule
 #: and "eps" the current default)
 BEFORE_CROSSOVER = {"partner_crossover": 0, "hop_rate": 0, "epsilon_until": 0}
+
+#: the current defaults of the three (the variant "eps")
+_CURRENT = {"partner_crossover": "auto", "hop_rate": "auto", "epsilon_until": "auto"}
 
 #: name -> AMOABC keyword arguments (on top of :data:`BEFORE_CROSSOVER`)
 VARIANTS = {
@@ -128,22 +132,13 @@ VARIANTS = {
     "hop": {"partner_crossover": "auto", "hop_rate": "auto"},
     "hop125": {"partner_crossover": "auto", "hop_rate": 0.125},
     # the epsilon-constraint schedule up to 100 variables (against "hop"): the current default
-    "eps": {"partner_crossover": "auto", "hop_rate": "auto", "epsilon_until": "auto"},
-    "eps07all": {"partner_crossover": "auto", "hop_rate": "auto", "epsilon_until": 0.7},
+    "eps": _CURRENT,
+    "eps07all": {**_CURRENT, "epsilon_until": 0.7},
     # a third, finest polynomial mutation of stuck sources (against "eps")
-    "pm200": {
-        "partner_crossover": "auto", "hop_rate": "auto", "epsilon_until": "auto",
-        "mutation": (FINE_MUTATION, COARSE_MUTATION, PM(prob=1.0, eta=200)),
-    },
+    "pm200": {**_CURRENT, "mutation": (FINE_MUTATION, COARSE_MUTATION, PM(prob=1.0, eta=200))},
     # the mutation of stuck sources from their second failure, or always (against "eps")
-    "eps_after2": {
-        "partner_crossover": "auto", "hop_rate": "auto", "epsilon_until": "auto",
-        "mutate_after": 2,
-    },
-    "eps_after0": {
-        "partner_crossover": "auto", "hop_rate": "auto", "epsilon_until": "auto",
-        "mutate_after": 0,
-    },
+    "eps_after2": {**_CURRENT, "mutate_after": 2},
+    "eps_after0": {**_CURRENT, "mutate_after": 0},
 }
 
 
@@ -185,19 +180,16 @@ def main() -> None:
     variants = list(dict.fromkeys([args.baseline, *args.variants]))
     seeds = range(args.first_seed, args.first_seed + args.seeds)
     jobs = [(p, v, s, args.n_eval) for p in args.problems for v in variants for s in seeds]
-    out = None
-    if args.runs_csv:  # opened before the runs: an unwritable path fails at once
+    out = RunsFile(args.runs_csv) if args.runs_csv else None
+    if out is not None:  # its header written before the runs: an unwritable path fails at once
         try:
-            out = open(args.runs_csv, "w", encoding="utf-8")  # noqa: SIM115
+            out.rewrite([])
         except OSError as exc:
             parser.error(f"--runs-csv: cannot write {args.runs_csv}: {exc.strerror}")
     with ProcessPoolExecutor(args.workers) as pool:
         rows = list(pool.map(run, jobs))
     if out is not None:
-        from pymoo_abc.cli.store import RUN_COLUMNS, csv_text
-
-        with out:
-            out.write(csv_text(RUN_COLUMNS, [[r[c] for c in RUN_COLUMNS] for r in rows]))
+        out.rewrite(rows)
     hv = {job: row["hv"] for job, row in zip(jobs, rows, strict=True)}
     print("problem".ljust(18) + "".join(v.rjust(22) for v in variants))
     for p in args.problems:

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
-import csv
 import importlib.util
 from pathlib import Path
 
+import pytest
+
 from pymoo_abc.cli.registry import suite_problems
+from pymoo_abc.cli.store import RunsFile, RunsFileError
 
 ROOT = Path(__file__).resolve().parents[2]
 DATA = ROOT / "docs" / "data" / "suite_runs.csv"
@@ -42,11 +44,13 @@ def _docs_table() -> dict[str, list[str]]:
 
 
 def _write(path: Path, rows: list[tuple[str, str, int, float]]) -> str:
-    with open(path, "w", newline="") as f:
-        writer = csv.writer(f)
-        writer.writerow(["problem", "algorithm", "seed", "n_eval", "hv", "igd_plus", "seconds"])
-        for problem, algorithm, seed, hv in rows:
-            writer.writerow([problem, algorithm, seed, 100, hv, "", 0.1])
+    RunsFile(path).rewrite(
+        [
+            {"problem": p, "algorithm": a, "seed": s, "n_eval": 100, "hv": hv,
+             "igd_plus": 0.5, "seconds": 0.1}
+            for p, a, s, hv in rows
+        ]
+    )
     return str(path)
 
 
@@ -94,3 +98,12 @@ def test_another_name_takes_amoabcs_column(tmp_path):
     assert _by_problem(lines)["zdt1"][1:3] == ["     - 0.6000", "     - **0.7000** (+)"]
     assert summary[0].startswith("zdt1: AMOABC / best peer 0.857; HV > 0: amoabc 11, nsga2 11")
     assert summary[1].startswith("AMOABC's median at least every peer's on 0 of 1 problems")
+
+
+def test_a_file_that_is_not_a_runs_csv_is_named(tmp_path):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("problem,algorithm,seed\nzdt1,amoabc,1\n", encoding="utf-8")
+    with pytest.raises(RunsFileError, match="bad.csv line 1: bad header"):
+        suite_table.read_runs([str(bad)])
+    with pytest.raises(FileNotFoundError, match="missing.csv"):
+        suite_table.read_runs([str(tmp_path / "missing.csv")])
