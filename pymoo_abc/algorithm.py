@@ -44,7 +44,8 @@ small region of it. Once the boundary search (phase 3) has run, while the archiv
 members than the colony has sources, a member takes one stale source at most and none that a
 source already holds (:func:`~pymoo_abc.diversity.unheld_picks`); the others wait.
 
-A source that has failed ``mutate_after`` times in a row is stuck: its moves, whose steps are
+A source that has failed ``mutate_after`` times in a row (``infeasible_mutate_after`` while nothing
+feasible has been found) is stuck: its moves, whose steps are
 differences between sources, shrink with the colony's spread (on a local front, a plateau of the
 constraint violation, a fine-tuned plan). Its candidates are therefore also mutated by
 ``mutation`` (:mod:`pymoo_abc.mutation`: pymoo's polynomial mutation, fine or coarse, by
@@ -363,6 +364,12 @@ class AMOABC(Algorithm):
     mutate_after : int
         Failures in a row from which a source's candidates are mutated (0: every candidate).
         Default 5 (:ref:`measured <defaults-mutation>`).
+    infeasible_mutate_after : int or None
+        ``mutate_after`` while nothing feasible has been found (the archive holds the least
+        infeasible solution); ``None``: ``mutate_after`` throughout. Default 3: C1-DTLZ1 with
+        HV > 0 in 60 of seeds 1-60 instead of 58, MW1 in all 60 as before, no median
+        significantly changed; problems feasible from their first evaluation are not affected
+        (:ref:`measured <defaults-infeasible-mutate-after>`).
     min_step : float
         A move that changed no variable by this share of its range *vanishes*: its candidate
         may be recombined with its guide and mutated instead (``vanish_rate``,
@@ -478,6 +485,7 @@ class AMOABC(Algorithm):
         segment_guidance: float = 3.0,
         mutation: Mutation | Sequence[Mutation] | None = DEFAULT_MUTATIONS,
         mutate_after: int = 5,
+        infeasible_mutate_after: int | None = 3,
         min_step: float = 0.02,
         guide_crossover: float = 0.8,
         vanish_mutation: Mutation | None = FINE_MUTATION,
@@ -527,6 +535,11 @@ class AMOABC(Algorithm):
         self.segment_guidance = check_number("segment_guidance", segment_guidance, low=0)
         self.mutation = check_mutations(mutation)
         self.mutate_after = check_int("mutate_after", mutate_after, low=0)
+        self.infeasible_mutate_after = (
+            None
+            if infeasible_mutate_after is None
+            else check_int("infeasible_mutate_after", infeasible_mutate_after, low=0)
+        )
         self.min_step = check_number("min_step", min_step, 0, 1)
         self.guide_crossover = check_number("guide_crossover", guide_crossover, 0, 1)
         self.vanish_mutation = _check_vanish_mutation(vanish_mutation)
@@ -826,10 +839,22 @@ class AMOABC(Algorithm):
             self.fitness = weighted_fitness(self._F[:, 0], CV)
         return self.fitness
 
+    def _infeasible(self) -> bool:
+        """Whether nothing feasible has been found: the archive holds the least infeasible one."""
+        arch = self.pareto_archive
+        return len(arch) > 0 and not arch.feasible
+
     def _restarting(self) -> bool:
         """Whether the scouts restart from the least infeasible solution (``infeasible_limit``)."""
-        arch = self.pareto_archive
-        return self.infeasible_limit is not None and len(arch) > 0 and not arch.feasible
+        return self.infeasible_limit is not None and self._infeasible()
+
+    def stuck_after(self) -> int:
+        """Failures in a row from which a source's candidates are mutated now:
+        ``infeasible_mutate_after`` while nothing feasible has been found, else
+        ``mutate_after``."""
+        if self.infeasible_mutate_after is not None and self._infeasible():
+            return self.infeasible_mutate_after
+        return self.mutate_after
 
     def _abandoned(self) -> np.ndarray:
         if self._restarting():  # failed infeasible_limit times in a row
@@ -927,14 +952,14 @@ class AMOABC(Algorithm):
         return V
 
     def _mutate(self, V: np.ndarray, parents: np.ndarray) -> np.ndarray:
-        """Mutate the rows of ``V`` whose source has failed ``mutate_after`` times in a row.
+        """Mutate the rows of ``V`` whose source has failed :meth:`stuck_after` times in a row.
 
         While the step memory holds a usable length, a ``hop_rate_`` share of them (while
         nothing feasible is archived, :data:`~pymoo_abc.hop.INFEASIBLE_HOP_RATE`: all) hop from
         their source instead (:func:`~pymoo_abc.hop.hop`). Draws no random number while no
         source is stuck, and none for the hops while the memory has nothing usable.
         """
-        rows = np.flatnonzero(self.trials[parents] >= self.mutate_after)
+        rows = np.flatnonzero(self.trials[parents] >= self.stuck_after())
         if len(rows) == 0:
             return V
         V = V.copy()

@@ -8,10 +8,11 @@ A maintenance script: from the repository root, run
 :data:`VARIANTS`, ``--baseline`` the one the others are tested against, default ``none``).
 Every run is judged as ``pymoo-abc bench`` judges it: the normalised HV on suite problems, the
 raw HV against the bench's reference point on arenas, which start from their prioritized plan.
-Every variant runs with ``partner_crossover=0``, ``hop_rate=0`` and ``epsilon_until=0`` unless
-it names them (:data:`BEFORE_CROSSOVER`: the variants were measured before them), so
-``default`` is the default before all three, ``cross`` the default before the hops, ``hop`` the
-default before the epsilon schedule and ``eps`` the current one. It
+Every variant runs with ``partner_crossover=0``, ``hop_rate=0``, ``epsilon_until=0`` and
+``infeasible_mutate_after=None`` unless it names them (:data:`BEFORE_CROSSOVER`: the variants
+were measured before them), so ``default`` is the default before all four, ``cross`` the
+default before the hops, ``hop`` the default before the epsilon schedule, ``eps`` the default
+before ``infeasible_mutate_after`` and ``imut`` the current one. It
 prints one line per problem: the median HV of the baseline, then of each
 variant with the two-sided Wilcoxon rank-sum test against the baseline (``+``/``-``
 significantly higher/lower at 5 %, ``=`` not) and, in square brackets, how many of its runs
@@ -50,13 +51,19 @@ _ALWAYS20 = {"vanish_rate": 1.0, "reseed_after": 20}
 _CLASSIC = {"infeasible_limit": None}
 
 #: what every variant runs with unless it names it: the defaults before ``partner_crossover``,
-#: ``hop_rate`` and ``epsilon_until="auto"``, against which all the variants below but the
-#: ``cross*``, ``hop*`` and ``eps`` ones were measured (so "default" is the default before all
-#: three, "cross" the default before the hops, "hop" the default before the epsilon schedule
-#: and "eps" the current default)
-BEFORE_CROSSOVER = {"partner_crossover": 0, "hop_rate": 0, "epsilon_until": 0}
+#: ``hop_rate``, ``epsilon_until="auto"`` and ``infeasible_mutate_after=3``, against which all
+#: the variants below but the ``cross*``, ``hop*``, ``eps*`` and ``imut*`` ones were measured
+#: (so "default" is the default before all four, "cross" the default before the hops, "hop"
+#: the default before the epsilon schedule, "eps" the default before infeasible_mutate_after
+#: and "imut" the current default)
+BEFORE_CROSSOVER = {
+    "partner_crossover": 0,
+    "hop_rate": 0,
+    "epsilon_until": 0,
+    "infeasible_mutate_after": None,
+}
 
-#: the current defaults of the three (the variant "eps")
+#: the defaults of the first three (the variant "eps")
 _CURRENT = {"partner_crossover": "auto", "hop_rate": "auto", "epsilon_until": "auto"}
 
 #: name -> AMOABC keyword arguments (on top of :data:`BEFORE_CROSSOVER`)
@@ -131,7 +138,8 @@ VARIANTS = {
     # schedule
     "hop": {"partner_crossover": "auto", "hop_rate": "auto"},
     "hop125": {"partner_crossover": "auto", "hop_rate": 0.125},
-    # the epsilon-constraint schedule up to 100 variables (against "hop"): the current default
+    # the epsilon-constraint schedule up to 100 variables (against "hop"): the default before
+    # infeasible_mutate_after
     "eps": _CURRENT,
     "eps07all": {**_CURRENT, "epsilon_until": 0.7},
     # a third, finest polynomial mutation of stuck sources (against "eps")
@@ -139,6 +147,12 @@ VARIANTS = {
     # the mutation of stuck sources from their second failure, or always (against "eps")
     "eps_after2": {**_CURRENT, "mutate_after": 2},
     "eps_after0": {**_CURRENT, "mutate_after": 0},
+    # the mutation of stuck sources from an earlier failure while nothing feasible is archived
+    # (against "eps"): "imut" is the current default
+    "imut": {**_CURRENT, "infeasible_mutate_after": 3},
+    "imut0": {**_CURRENT, "infeasible_mutate_after": 0},
+    "imut1": {**_CURRENT, "infeasible_mutate_after": 1},
+    "imut2": {**_CURRENT, "infeasible_mutate_after": 2},
 }
 
 

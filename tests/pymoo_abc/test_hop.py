@@ -134,7 +134,7 @@ def test_while_nothing_is_feasible_every_stuck_candidate_hops():
         usable = algo.n_iter is not None and len(algo.step_memory.recent(algo.n_iter)) > 0
         if algo.phase in ("employed", "onlooker") and usable:
             feasible = algo.pareto_archive.feasible
-            stuck = int((algo.trials[algo._parents] >= algo.mutate_after).sum())
+            stuck = int((algo.trials[algo._parents] >= algo.stuck_after()).sum())
             seen[feasible][0] += stuck
             seen[feasible][1] += algo.n_hop - hops
         algo.evaluator.eval(problem, pop)

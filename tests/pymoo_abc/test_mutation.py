@@ -58,6 +58,17 @@ def test_mutate_after_must_be_a_non_negative_integer(value):
         AMOABC(mutate_after=value)
 
 
+@pytest.mark.parametrize("value", [-1, 2.0, "3"])
+def test_infeasible_mutate_after_must_be_a_non_negative_integer_or_none(value):
+    with pytest.raises(ValueError, match="infeasible_mutate_after must be an integer >= 0"):
+        AMOABC(infeasible_mutate_after=value)
+
+
+def test_infeasible_mutate_after_defaults_to_three():
+    assert AMOABC().infeasible_mutate_after == 3
+    assert AMOABC(infeasible_mutate_after=None).infeasible_mutate_after is None
+
+
 # ---------------------------------------------------------------- which candidates
 
 
@@ -94,6 +105,51 @@ def test_only_the_candidates_of_stuck_sources_are_mutated(name, after, recording
     if after == 0:  # every employed and onlooker candidate
         assert mutated == sum(len(t) for p, t, _ in asks(get_problem(name), recording_mutation(),
                                                           mutate_after=0) if p != "scout")
+
+
+def test_while_nothing_is_feasible_stuck_means_infeasible_mutate_after(recording_mutation):
+    # C1-DTLZ1 starts infeasible and seed 1 gets feasible within the run; no hops (hop_rate=0),
+    # so every stuck row goes to the mutation
+    problem = get_problem("c1dtlz1", n_var=7, n_obj=3)
+    spy = recording_mutation()
+    algo = AMOABC(mutation=spy, hop_rate=0, mutate_after=6, infeasible_mutate_after=2)
+    algo.setup(problem, termination=("n_eval", 10000), seed=1)
+    mutated = {True: 0, False: 0}  # archive feasible -> rows mutated
+    first = True
+    while algo.has_next():
+        pop = algo.ask()  # asking changes neither the archive nor the trial counters
+        if not first and algo.phase in ("employed", "onlooker"):
+            feasible = bool(algo.pareto_archive.feasible)
+            after = 6 if feasible else 2
+            assert algo.stuck_after() == after
+            stuck = algo.trials[algo._parents] >= after
+            if stuck.any():
+                assert np.array_equal(spy.calls.pop(0), pop.get("X")[stuck])
+                mutated[feasible] += int(stuck.sum())
+        first = False
+        algo.evaluator.eval(problem, pop)
+        algo.tell(infills=pop)
+    assert not spy.calls and mutated[False] > 0 and mutated[True] > 0
+
+
+def test_infeasible_mutate_after_none_is_mutate_after_throughout():
+    problem = get_problem("c1dtlz1", n_var=7, n_obj=3)
+    algo = AMOABC(infeasible_mutate_after=None)
+    algo.setup(problem, termination=("n_eval", 1000), seed=1)
+    algo.next()
+    algo.next()
+    assert not algo.pareto_archive.feasible and algo.stuck_after() == algo.mutate_after == 5
+    same = final_F(problem, seed=2, infeasible_mutate_after=None, return_least_infeasible=True)
+    assert np.array_equal(same, final_F(problem, seed=2, infeasible_mutate_after=5,
+                                        return_least_infeasible=True))
+    assert not np.array_equal(same, final_F(problem, seed=2, return_least_infeasible=True))
+
+
+@pytest.mark.parametrize("name", ["zdt1", "tnk"])
+def test_problems_feasible_from_the_start_are_not_affected(name):
+    # ZDT1 has no constraints; TNK's initial sample holds feasible solutions
+    off = final_F(name, n_eval=2000, infeasible_mutate_after=None)
+    assert np.array_equal(final_F(name, n_eval=2000, infeasible_mutate_after=0), off)
 
 
 def test_mutated_candidates_stay_inside_the_bounds():

@@ -43,8 +43,8 @@ def test_while_nothing_is_feasible_scouts_restart_from_the_least_infeasible_solu
 def test_infeasible_limit_none_keeps_the_classic_limit():
     problem = get_problem("c1dtlz1", n_var=7, n_obj=3)
     assert _scout_batches(problem, 1500, limit=10**6, infeasible_limit=None) == []
-    batches = _scout_batches(problem, 1500, limit=20, infeasible_limit=None)
-    assert batches and all((trials > 20).all() for *_, trials in batches)
+    batches = _scout_batches(problem, 1500, limit=12, infeasible_limit=None)
+    assert batches and all((trials > 12).all() for *_, trials in batches)
     for X, A, _, _ in batches:  # uniform points: every variable differs from the archive's
         assert (X != A[0]).all()
 
