@@ -153,6 +153,19 @@ VARIANTS = {
     "imut0": {**_CURRENT, "infeasible_mutate_after": 0},
     "imut1": {**_CURRENT, "infeasible_mutate_after": 1},
     "imut2": {**_CURRENT, "infeasible_mutate_after": 2},
+    # single options tried on WFG9 and MW2 (against "imut")
+    "x_seg0": {**_CURRENT, "infeasible_mutate_after": 3, "segment_rate": 0.0},
+    "x_sg15": {**_CURRENT, "infeasible_mutate_after": 3, "segment_guidance": 1.5},
+    "x_g05": {**_CURRENT, "infeasible_mutate_after": 3, "guidance": 0.5},
+    "x_unif": {**_CURRENT, "infeasible_mutate_after": 3, "guide": "uniform"},
+    "x_dim02": {**_CURRENT, "infeasible_mutate_after": 3, "dim_rate": 0.2},
+    "x_pc05": {**_CURRENT, "infeasible_mutate_after": 3, "partner_crossover": 0.5},
+    "x_coarse": {**_CURRENT, "infeasible_mutate_after": 3, "mutation": COARSE_MUTATION},
+    "x_nores": {**_CURRENT, "infeasible_mutate_after": 3, "reseed_after": None},
+    "x_phiabc": {**_CURRENT, "infeasible_mutate_after": 3, "phi": "abc"},
+    "x_ms0": {**_CURRENT, "infeasible_mutate_after": 3, "min_step": 0.0},
+    "x_init25": {**_CURRENT, "infeasible_mutate_after": 3, "n_initial": 25},
+    "x_init200": {**_CURRENT, "infeasible_mutate_after": 3, "n_initial": 200},
 }
 
 
