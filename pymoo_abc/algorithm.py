@@ -44,9 +44,9 @@ small region of it. Once the boundary search (phase 3) has run, while the archiv
 members than the colony has sources, a member takes one stale source at most and none that a
 source already holds (:func:`~pymoo_abc.diversity.unheld_picks`); the others wait.
 
-A source that has failed ``mutate_after`` times in a row (``infeasible_mutate_after`` while nothing
-feasible has been found) is stuck: its moves, whose steps are
-differences between sources, shrink with the colony's spread (on a local front, a plateau of the
+A source that has failed ``mutate_after`` times in a row (``infeasible_mutate_after`` times while
+nothing feasible has been found) is stuck: its moves, whose steps are differences between
+sources, shrink with the colony's spread (on a local front, a plateau of the
 constraint violation, a fine-tuned plan). Its candidates are therefore also mutated by
 ``mutation`` (:mod:`pymoo_abc.mutation`: pymoo's polynomial mutation, fine or coarse, by
 default), whose steps are scaled by the bounds instead and so do not vanish; the mutated
@@ -842,16 +842,21 @@ class AMOABC(Algorithm):
     def _infeasible(self) -> bool:
         """Whether nothing feasible has been found: the archive holds the least infeasible one."""
         arch = self.pareto_archive
-        return len(arch) > 0 and not arch.feasible
+        return arch is not None and len(arch) > 0 and not arch.feasible
 
     def _restarting(self) -> bool:
         """Whether the scouts restart from the least infeasible solution (``infeasible_limit``)."""
         return self.infeasible_limit is not None and self._infeasible()
 
     def stuck_after(self) -> int:
-        """Failures in a row from which a source's candidates are mutated now:
-        ``infeasible_mutate_after`` while nothing feasible has been found, else
-        ``mutate_after``."""
+        """Failures in a row from which a source's candidates are mutated now.
+
+        Returns
+        -------
+        int
+            ``infeasible_mutate_after`` while nothing feasible has been found (not before the
+            first evaluation), else ``mutate_after``.
+        """
         if self.infeasible_mutate_after is not None and self._infeasible():
             return self.infeasible_mutate_after
         return self.mutate_after

@@ -66,6 +66,7 @@ def test_infeasible_mutate_after_must_be_a_non_negative_integer_or_none(value):
 
 def test_infeasible_mutate_after_defaults_to_three():
     assert AMOABC().infeasible_mutate_after == 3
+    assert AMOABC().stuck_after() == 5  # nothing evaluated yet: mutate_after
     assert AMOABC(infeasible_mutate_after=None).infeasible_mutate_after is None
 
 
