@@ -66,6 +66,9 @@ BEFORE_CROSSOVER = {
 #: the defaults of the first three (the variant "eps")
 _CURRENT = {"partner_crossover": "auto", "hop_rate": "auto", "epsilon_until": "auto"}
 
+#: all four current defaults (the variant "imut")
+_IMUT = {**_CURRENT, "infeasible_mutate_after": 3}
+
 #: name -> AMOABC keyword arguments (on top of :data:`BEFORE_CROSSOVER`)
 VARIANTS = {
     "none": {"mutation": None},
@@ -149,23 +152,23 @@ VARIANTS = {
     "eps_after0": {**_CURRENT, "mutate_after": 0},
     # the mutation of stuck sources from an earlier failure while nothing feasible is archived
     # (against "eps"): "imut" is the current default
-    "imut": {**_CURRENT, "infeasible_mutate_after": 3},
+    "imut": _IMUT,
     "imut0": {**_CURRENT, "infeasible_mutate_after": 0},
     "imut1": {**_CURRENT, "infeasible_mutate_after": 1},
     "imut2": {**_CURRENT, "infeasible_mutate_after": 2},
     # single options tried on WFG9 and MW2 (against "imut")
-    "x_seg0": {**_CURRENT, "infeasible_mutate_after": 3, "segment_rate": 0.0},
-    "x_sg15": {**_CURRENT, "infeasible_mutate_after": 3, "segment_guidance": 1.5},
-    "x_g05": {**_CURRENT, "infeasible_mutate_after": 3, "guidance": 0.5},
-    "x_unif": {**_CURRENT, "infeasible_mutate_after": 3, "guide": "uniform"},
-    "x_dim02": {**_CURRENT, "infeasible_mutate_after": 3, "dim_rate": 0.2},
-    "x_pc05": {**_CURRENT, "infeasible_mutate_after": 3, "partner_crossover": 0.5},
-    "x_coarse": {**_CURRENT, "infeasible_mutate_after": 3, "mutation": COARSE_MUTATION},
-    "x_nores": {**_CURRENT, "infeasible_mutate_after": 3, "reseed_after": None},
-    "x_phiabc": {**_CURRENT, "infeasible_mutate_after": 3, "phi": "abc"},
-    "x_ms0": {**_CURRENT, "infeasible_mutate_after": 3, "min_step": 0.0},
-    "x_init25": {**_CURRENT, "infeasible_mutate_after": 3, "n_initial": 25},
-    "x_init200": {**_CURRENT, "infeasible_mutate_after": 3, "n_initial": 200},
+    "x_seg0": {**_IMUT, "segment_rate": 0.0},
+    "x_sg15": {**_IMUT, "segment_guidance": 1.5},
+    "x_g05": {**_IMUT, "guidance": 0.5},
+    "x_unif": {**_IMUT, "guide": "uniform"},
+    "x_dim02": {**_IMUT, "dim_rate": 0.2},
+    "x_pc05": {**_IMUT, "partner_crossover": 0.5},
+    "x_coarse": {**_IMUT, "mutation": COARSE_MUTATION},
+    "x_nores": {**_IMUT, "reseed_after": None},
+    "x_phiabc": {**_IMUT, "phi": "abc"},
+    "x_ms0": {**_IMUT, "min_step": 0.0},
+    "x_init25": {**_IMUT, "n_initial": 25},
+    "x_init200": {**_IMUT, "n_initial": 200},
 }
 
 
